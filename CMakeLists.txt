@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(dasray VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(is_top_level ${PROJECT_IS_TOP_LEVEL})
+option(DASRAY_BUILD_TESTS "Build the GoogleTest suite" ${is_top_level})
+option(DASRAY_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${is_top_level})
+option(DASRAY_WERROR "Treat warnings as errors" OFF)
+option(DASRAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Warnings and sanitizers travel through an INTERFACE target, not global flags.
+add_library(dasray_warnings INTERFACE)
+target_compile_options(dasray_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${DASRAY_WERROR}>:-Werror>)
+if(DASRAY_SANITIZE)
+  target_compile_options(dasray_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(dasray_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One source folder per stage; new files are picked up without editing this list.
+file(GLOB_RECURSE dasray_sources CONFIGURE_DEPENDS src/*.cpp)
+add_library(dasray ${dasray_sources})
+add_library(dasray::dasray ALIAS dasray)
+target_include_directories(dasray PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
+  $<BUILD_INTERFACE:dasray_warnings>)
+
+file(GLOB dasray_cli_sources CONFIGURE_DEPENDS apps/dasray/*.cpp)
+add_executable(dasray_cli ${dasray_cli_sources})
+set_target_properties(dasray_cli PROPERTIES OUTPUT_NAME dasray)
+target_link_libraries(dasray_cli PRIVATE dasray CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
+
+if(DASRAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DASRAY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

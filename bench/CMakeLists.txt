@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(file ${bench_files})
+  get_filename_component(name ${file} NAME_WE)
+  add_executable(${name} ${file})
+  target_link_libraries(${name} PRIVATE dasray benchmark::benchmark_main dasray_warnings)
+endforeach()

@@ -1,0 +1,102 @@
+#pragma once
+// The volume model: a dense 3D grid of scalars with anisotropic spacing and an origin.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dasray/error.h"
+#include "dasray/vec.h"
+
+namespace dasray {
+
+enum class ScalarType { uint8, uint16, int16, float32 };
+
+std::size_t scalar_size(ScalarType type);
+std::string_view scalar_name(ScalarType type);  // "uint8", "uint16", "int16", "float32"
+// Parses the names above plus common aliases ("uchar", "short", "float", ...); throws argument.
+ScalarType parse_scalar_type(std::string_view name);
+
+struct Dims {
+  std::int64_t x = 0, y = 0, z = 0;
+  std::int64_t voxel_count() const { return x * y * z; }
+  bool operator==(const Dims&) const = default;
+};
+
+// Byte size of a dims x type grid. Throws memory/argument when a dim is not positive, the
+// product overflows, or the result exceeds the memory this machine has available.
+std::size_t checked_volume_bytes(Dims dims, ScalarType type);
+
+// Bytes of memory currently available to allocate (MemAvailable), or SIZE_MAX if unknown.
+std::size_t available_memory_bytes();
+
+// Calls fn(T{}) with T the C++ type of `type`; the switch happens once, the caller templates.
+template <class Fn>
+decltype(auto) visit_scalar(ScalarType type, Fn&& fn) {
+  switch (type) {
+    case ScalarType::uint8: return fn(std::uint8_t{});
+    case ScalarType::uint16: return fn(std::uint16_t{});
+    case ScalarType::int16: return fn(std::int16_t{});
+    case ScalarType::float32: return fn(float{});
+  }
+  throw Error(ErrorKind::unsupported, "unknown scalar type");
+}
+
+template <class T> constexpr ScalarType scalar_type_of();
+template <> constexpr ScalarType scalar_type_of<std::uint8_t>() { return ScalarType::uint8; }
+template <> constexpr ScalarType scalar_type_of<std::uint16_t>() { return ScalarType::uint16; }
+template <> constexpr ScalarType scalar_type_of<std::int16_t>() { return ScalarType::int16; }
+template <> constexpr ScalarType scalar_type_of<float>() { return ScalarType::float32; }
+
+// Voxel (i, j, k) sits at world position origin_mm + (i, j, k) * spacing_mm; x runs fastest.
+// The volume owns its voxels in native type; value_min/value_max are kept up to date by
+// update_range() (readers call it once after loading).
+class Volume {
+ public:
+  Volume() = default;
+  // Allocates zeroed voxels after the memory guard (checked_volume_bytes) accepts the size.
+  // Throws argument on non-positive, NaN or infinite spacing.
+  Volume(Dims dims, ScalarType type, Vec3 spacing_mm = {1, 1, 1}, Vec3 origin_mm = {0, 0, 0});
+
+  Dims dims() const { return dims_; }
+  ScalarType type() const { return type_; }
+  Vec3 spacing_mm() const { return spacing_mm_; }
+  Vec3 origin_mm() const { return origin_mm_; }
+  void set_spacing_mm(Vec3 spacing_mm);
+  void set_origin_mm(Vec3 origin_mm) { origin_mm_ = origin_mm; }
+
+  std::span<std::byte> bytes() { return bytes_; }
+  std::span<const std::byte> bytes() const { return bytes_; }
+  template <class T> T* data() { return reinterpret_cast<T*>(bytes_.data()); }
+  template <class T> const T* data() const { return reinterpret_cast<const T*>(bytes_.data()); }
+
+  std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return static_cast<std::size_t>(i + dims_.x * (j + dims_.y * k));
+  }
+  // Value at voxel (i, j, k) as double, whatever the stored type (slow path; not for loops).
+  double value_at(std::int64_t i, std::int64_t j, std::int64_t k) const;
+  void set_value(std::int64_t i, std::int64_t j, std::int64_t k, double value);
+
+  double value_min() const { return value_min_; }
+  double value_max() const { return value_max_; }
+  // Recomputes the value range; throws format if a float voxel is NaN or infinite.
+  void update_range();
+
+ private:
+  Dims dims_{};
+  ScalarType type_ = ScalarType::uint8;
+  Vec3 spacing_mm_{1, 1, 1};
+  Vec3 origin_mm_{0, 0, 0};
+  std::vector<std::byte> bytes_;
+  double value_min_ = 0, value_max_ = 0;
+};
+
+// Smallest of the three spacings: the length of "one voxel" along a ray, in mm.
+inline double voxel_length_mm(const Volume& volume) {
+  const Vec3 s = volume.spacing_mm();
+  return s.x < s.y ? (s.x < s.z ? s.x : s.z) : (s.y < s.z ? s.y : s.z);
+}
+
+}  // namespace dasray
