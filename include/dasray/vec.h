@@ -31,3 +31,37 @@ inline Vec3 normalize(Vec3 a) {
 }
 
 }  // namespace dasray
+
+namespace dasray {
+
+// Row-major 3x3 matrix; used for a volume's direction cosines (columns = index axes in world).
+struct Mat3 {
+  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+  static constexpr Mat3 identity() { return {}; }
+  static constexpr Mat3 from_columns(Vec3 c0, Vec3 c1, Vec3 c2) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i) {
+      r.m[i][0] = c0[i];
+      r.m[i][1] = c1[i];
+      r.m[i][2] = c2[i];
+    }
+    return r;
+  }
+  constexpr Vec3 column(int j) const { return {m[0][j], m[1][j], m[2][j]}; }
+  constexpr Mat3 transposed() const {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r.m[i][j] = m[j][i];
+    return r;
+  }
+  constexpr bool operator==(const Mat3&) const = default;
+};
+
+constexpr Vec3 operator*(const Mat3& a, Vec3 v) {
+  return {a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z,
+          a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z,
+          a.m[2][0] * v.x + a.m[2][1] * v.y + a.m[2][2] * v.z};
+}
+
+}  // namespace dasray

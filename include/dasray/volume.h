@@ -50,7 +50,9 @@ template <> constexpr ScalarType scalar_type_of<std::uint16_t>() { return Scalar
 template <> constexpr ScalarType scalar_type_of<std::int16_t>() { return ScalarType::int16; }
 template <> constexpr ScalarType scalar_type_of<float>() { return ScalarType::float32; }
 
-// Voxel (i, j, k) sits at world position origin_mm + (i, j, k) * spacing_mm; x runs fastest.
+// Voxel (i, j, k) sits at world (patient LPS) position
+//   origin_mm + direction * ((i, j, k) * spacing_mm),
+// with `direction` orthonormal (identity unless a reader found direction cosines); x runs fastest.
 // The volume owns its voxels in native type; value_min/value_max are kept up to date by
 // update_range() (readers call it once after loading).
 class Volume {
@@ -66,6 +68,8 @@ class Volume {
   Vec3 origin_mm() const { return origin_mm_; }
   void set_spacing_mm(Vec3 spacing_mm);
   void set_origin_mm(Vec3 origin_mm) { origin_mm_ = origin_mm; }
+  const Mat3& direction() const { return direction_; }
+  void set_direction(const Mat3& direction) { direction_ = direction; }
 
   std::span<std::byte> bytes() { return bytes_; }
   std::span<const std::byte> bytes() const { return bytes_; }
@@ -89,6 +93,7 @@ class Volume {
   ScalarType type_ = ScalarType::uint8;
   Vec3 spacing_mm_{1, 1, 1};
   Vec3 origin_mm_{0, 0, 0};
+  Mat3 direction_{};
   std::vector<std::byte> bytes_;
   double value_min_ = 0, value_max_ = 0;
 };
