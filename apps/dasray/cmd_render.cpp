@@ -1,5 +1,151 @@
+// dasray render: load or build a volume, render it, write a PNG, report counters and times.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
+#include "dasray/error.h"
+#include "dasray/image.h"
+#include "dasray/render.h"
+#include "volume_source.h"
+
 namespace dasray::cli {
-void add_render_command(CLI::App&, Action&) {}
-void add_info_command(CLI::App&, Action&) {}
+namespace {
+
+struct RenderOptions {
+  VolumeSource source;
+  std::string mode = "fixed";
+  std::string filter = "trilinear";
+  std::string preset;
+  std::string tf_file;
+  double window = 0, level = 0;
+  std::string size = "512x512";
+  std::string output = "dasray.png";
+  std::string float_output;
+  double isovalue = NAN;
+  bool no_jitter = false, no_early_termination = false, no_shading = false;
+  bool stats = false, json = false;
+  RenderParams params;
+};
+
+std::pair<int, int> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
+    throw Error(ErrorKind::argument, "--size '" + text + "': expected WIDTHxHEIGHT, e.g. 512x512");
+  return {w, h};
+}
+
+// CT presets need Hounsfield units; anything else gets the adaptive grey ramp.
+std::string default_preset(const Volume& volume) {
+  return volume.value_min() <= -900 && volume.value_max() >= 300 ? "ct-bone" : "gray";
+}
+
+TransferFunction choose_transfer_function(const RenderOptions& o, const Volume& volume) {
+  if (!o.tf_file.empty()) return load_transfer_function(o.tf_file);
+  if (o.window > 0) return make_window(o.level, o.window);
+  return make_preset(o.preset.empty() ? default_preset(volume) : o.preset, volume);
+}
+
+void print_stats(const RenderStats& s, double load_ms) {
+  std::printf("rays %lld  samples %lld  samples/ray %.1f  early-terminated %lld  threads %d\n",
+              static_cast<long long>(s.rays), static_cast<long long>(s.samples), s.samples_per_ray(),
+              static_cast<long long>(s.terminated_early), s.threads);
+  std::printf("times (ms): load %.1f  preprocess %.1f  sampling %.1f  drawing %.1f  total %.1f\n", load_ms,
+              s.times.preprocess_ms, s.times.sampling_ms, s.times.drawing_ms, s.times.total_ms);
+}
+
+nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOptions& o, const Volume& v,
+                          const std::string& tf_name) {
+  return {{"rays", s.rays},
+          {"pixels", s.pixels},
+          {"samples", s.samples},
+          {"samples_per_ray", s.samples_per_ray()},
+          {"terminated_early", s.terminated_early},
+          {"refine_samples", s.refine_samples},
+          {"threads", s.threads},
+          {"mode", o.mode},
+          {"step", o.params.step_voxels},
+          {"transfer_function", tf_name},
+          {"dims", {v.dims().x, v.dims().y, v.dims().z}},
+          {"output", o.output},
+          {"times_ms",
+           {{"load", load_ms},
+            {"preprocess", s.times.preprocess_ms},
+            {"sampling", s.times.sampling_ms},
+            {"drawing", s.times.drawing_ms},
+            {"total", s.times.total_ms}}}};
+}
+
+int run_render(RenderOptions& o) {
+  const auto [width, height] = parse_size(o.size);
+  RenderParams& p = o.params;
+  p.width = width;
+  p.height = height;
+  p.mode = std::map<std::string, RenderMode>{{"fixed", RenderMode::fixed}, {"mip", RenderMode::mip},
+                                             {"iso", RenderMode::iso}}
+               .at(o.mode);
+  p.filter = o.filter == "nearest" ? Filter::nearest : Filter::trilinear;
+  p.jitter = !o.no_jitter;
+  p.early_termination = !o.no_early_termination;
+  p.shading.enabled = !o.no_shading;
+  p.isovalue = o.isovalue;
+
+  const auto load_start = std::chrono::steady_clock::now();
+  const Volume volume = o.source.load();
+  const double load_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
+  const TransferFunction tf = choose_transfer_function(o, volume);
+  const RenderResult result = render(volume, tf, p);
+
+  write_png(o.output, to_rgb8(result.image));
+  if (!o.float_output.empty()) write_float_image(o.float_output, result.image);
+  if (o.json) {
+    std::printf("%s\n", stats_json(result.stats, load_ms, o, volume, tf.name()).dump(2).c_str());
+  } else {
+    std::printf("%s -> %s (%dx%d, %s, %s)\n", o.source.describe().c_str(), o.output.c_str(), width, height,
+                o.mode.c_str(), tf.name().c_str());
+    print_stats(result.stats, load_ms);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
+  o->source.add_options(*cmd);
+  cmd->add_option("--mode", o->mode, "fixed (Levoy compositing), mip, iso (first-hit isosurface)")
+      ->check(CLI::IsMember({"fixed", "mip", "iso"}));
+  cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
+      ->check(CLI::IsMember({"trilinear", "nearest"}));
+  cmd->add_option("--preset", o->preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
+  cmd->add_option("--tf", o->tf_file, "Transfer function JSON file");
+  cmd->add_option("--window", o->window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
+  cmd->add_option("--level", o->level, "Grey window centre (data units)");
+  cmd->add_option("--azimuth", o->params.camera.azimuth_deg, "Degrees about the up axis (0 = anterior view)");
+  cmd->add_option("--elevation", o->params.camera.elevation_deg, "Degrees above the horizon")->check(CLI::Range(-90.0, 90.0));
+  cmd->add_option("--zoom", o->params.camera.zoom, "Magnification (> 0)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--ortho", o->params.camera.orthographic, "Orthographic projection");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
+  cmd->add_option("--step", o->params.step_voxels, "Step in voxels (smallest spacing)")->check(CLI::Range(0.001, 64.0));
+  cmd->add_option("--threads", o->params.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--iso", o->isovalue, "Isovalue for --mode iso (default: the TF's first opaque value)");
+  cmd->add_option("--termination-opacity", o->params.termination_opacity, "Early ray termination threshold")
+      ->check(CLI::Range(0.01, 1.0));
+  cmd->add_flag("--no-jitter", o->no_jitter, "Start every ray at the segment midpoint (shows wood grain)");
+  cmd->add_flag("--no-early-termination", o->no_early_termination, "Composite every ray to its exit");
+  cmd->add_flag("--no-shading", o->no_shading, "Emission only, no Blinn-Phong");
+  cmd->add_option("-o,--output", o->output, "Output PNG");
+  cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
+  cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
+  cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
+  cmd->callback([o, &action] { action = [o] { return run_render(*o); }; });
+}
+
 }  // namespace dasray::cli

@@ -1,0 +1,74 @@
+#pragma once
+// The one-call renderer: volume + transfer function + parameters -> image + counters.
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "dasray/camera.h"
+#include "dasray/image.h"
+#include "dasray/sampling.h"
+#include "dasray/transfer_function.h"
+#include "dasray/volume.h"
+
+namespace dasray {
+
+// fixed: Levoy-style emission-absorption at a fixed step; mip: maximum intensity projection;
+// iso: first-hit isosurface at `isovalue`, refined by bisection.
+enum class RenderMode { fixed, mip, iso };
+
+// Blinn–Phong with a headlight (light at the eye, so the half vector is the view vector).
+struct Shading {
+  bool enabled = true;
+  float ambient = 0.25f, diffuse = 0.70f, specular = 0.30f, shininess = 24.0f;
+};
+
+struct RenderParams {
+  RenderMode mode = RenderMode::fixed;
+  Filter filter = Filter::trilinear;
+  int width = 512, height = 512;
+  CameraParams camera;
+  double step_voxels = 0.5;  // step along the ray, in units of the smallest spacing
+  bool jitter = true;        // per-pixel hashed offset of the first sample (kills wood grain)
+  bool early_termination = true;
+  double termination_opacity = 0.99;
+  Shading shading;
+  double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
+  int iso_refine_iterations = 12;
+  int threads = 0;  // 0: all cores
+};
+
+// Time per stage, in milliseconds of wall time. sampling and drawing are summed over the
+// worker threads and divided by their number, so preprocess + sampling + drawing ~ total.
+struct StageTimes {
+  double preprocess_ms = 0, sampling_ms = 0, drawing_ms = 0, total_ms = 0;
+};
+
+struct RenderStats {
+  std::int64_t pixels = 0;
+  std::int64_t rays = 0;             // rays that met the volume's box
+  std::int64_t samples = 0;          // field evaluations that placed a sample on a ray
+  std::int64_t terminated_early = 0; // rays stopped by the opacity threshold
+  std::int64_t refine_samples = 0;   // extra evaluations spent refining isosurface hits
+  int threads = 0;
+  StageTimes times;
+  double samples_per_ray() const { return rays ? double(samples) / double(rays) : 0.0; }
+};
+
+struct RenderResult {
+  ImageF image;                 // premultiplied RGBA, width x height
+  std::vector<float> depth_mm;  // iso mode: distance from the ray origin to the hit; +inf on a miss
+  RenderStats stats;
+};
+
+// Renders `volume` as seen by a camera fitted to it. Throws argument on bad parameters.
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params);
+
+// The slow reference path: the same renderer, but every sample evaluates `field` at the
+// sample's world position (mm) instead of interpolating voxels. `geometry` supplies the box,
+// spacing and camera fit (its voxels are not read).
+using WorldField = std::function<double(Vec3 p_world)>;
+RenderResult render_analytic(const Volume& geometry, const WorldField& field, const TransferFunction& tf,
+                             const RenderParams& params);
+
+}  // namespace dasray

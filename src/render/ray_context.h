@@ -1,0 +1,51 @@
+#pragma once
+// Everything a ray needs that is fixed for the whole render, built once in render().
+#include <cmath>
+#include <cstdint>
+
+#include "dasray/render.h"
+
+namespace dasray {
+
+// A ray transformed into index space: p_index(t) = origin + direction * t, t in world mm.
+struct IndexRay {
+  Vec3f origin, direction;
+  Vec3f at(float t) const {
+    return {origin.x + direction.x * t, origin.y + direction.y * t, origin.z + direction.z * t};
+  }
+};
+
+struct RayContext {
+  const TfTable* table = nullptr;
+  std::vector<float> nominal_alpha;  // alpha of each table entry over one full step
+  float step_mm = 1;                 // fixed step along the ray
+  float voxel_mm = 1;                // the length opacities are specified for
+  float termination_opacity = 0.99f;
+  bool early_termination = true;
+  Shading shading;
+  float isovalue = 0;
+  Rgba iso_color;
+  int iso_refine_iterations = 12;
+  float mip_lo = 0, mip_scale = 1;  // intensity = (v - lo) * scale
+  // gradient_world = world_from_index_gradient * gradient_index (direction / spacing).
+  Mat3 world_from_index_gradient;
+};
+
+// Per-thread counters, summed after the render.
+struct RayCounters {
+  std::int64_t rays = 0, samples = 0, terminated_early = 0, refine_samples = 0;
+  std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
+};
+
+// A stable per-pixel offset in [0, 1): the same for any thread count or tile order.
+inline float pixel_jitter(int px, int py) {
+  std::uint32_t h = static_cast<std::uint32_t>(px) * 0x8da6b343u ^ static_cast<std::uint32_t>(py) * 0xd8163841u;
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+}  // namespace dasray

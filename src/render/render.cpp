@@ -1,0 +1,192 @@
+// render(): validates parameters, builds the per-render context (the preprocessing stage),
+// then casts one ray per pixel over 16x16 tiles in parallel.
+#include "dasray/render.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "dasray/error.h"
+#include "fields.h"
+#include "march.h"
+
+namespace dasray {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kTile = 16;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void validate(const RenderParams& p) {
+  auto bad = [](const std::string& what) { throw Error(ErrorKind::argument, what); };
+  if (p.width <= 0 || p.height <= 0 || p.width > 16384 || p.height > 16384)
+    bad("image size " + std::to_string(p.width) + "x" + std::to_string(p.height) + ": expected 1..16384 per side");
+  if (!(p.step_voxels >= 1e-3 && p.step_voxels <= 64))
+    bad("step " + std::to_string(p.step_voxels) + ": expected 0.001..64 voxels");
+  if (!(p.termination_opacity > 0 && p.termination_opacity <= 1))
+    bad("termination opacity " + std::to_string(p.termination_opacity) + ": expected (0, 1]");
+  if (p.threads < 0 || p.threads > 1024) bad("threads " + std::to_string(p.threads) + ": expected 0..1024");
+  if (p.iso_refine_iterations < 0 || p.iso_refine_iterations > 64)
+    bad("iso refinement iterations: expected 0..64");
+}
+
+// The preprocessing stage of the baseline: classification table and ray-space constants.
+RayContext make_context(const Volume& geometry, const TransferFunction& tf, const RenderParams& p,
+                        const TfTable& table) {
+  RayContext ctx;
+  ctx.table = &table;
+  ctx.voxel_mm = static_cast<float>(voxel_length_mm(geometry));
+  ctx.step_mm = static_cast<float>(p.step_voxels) * ctx.voxel_mm;
+  ctx.nominal_alpha.resize(table.entries.size());
+  for (std::size_t i = 0; i < table.entries.size(); ++i)
+    ctx.nominal_alpha[i] = 1.0f - std::exp(-table.entries[i].a * ctx.step_mm / ctx.voxel_mm);
+  ctx.termination_opacity = static_cast<float>(p.termination_opacity);
+  ctx.early_termination = p.early_termination;
+  ctx.shading = p.shading;
+  const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
+  ctx.isovalue = static_cast<float>(iso);
+  const Rgba c = tf.evaluate(iso);
+  ctx.iso_color = {c.r, c.g, c.b, 1.0f};
+  ctx.iso_refine_iterations = p.iso_refine_iterations;
+  ctx.mip_lo = static_cast<float>(tf.value_lo());
+  ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
+  // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
+  // then rotate by the direction cosines.
+  const Vec3 s = geometry.spacing_mm();
+  const Mat3& d = geometry.direction();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) ctx.world_from_index_gradient.m[i][j] = d.m[i][j] / s[j];
+  return ctx;
+}
+
+// World ray -> index-space ray; t keeps measuring world mm.
+IndexRay to_index(const Ray& ray, const Volume& geometry) {
+  const Mat3 index_from_world = geometry.direction().transposed();
+  const Vec3 s = geometry.spacing_mm();
+  const Vec3 o = div(index_from_world * (ray.origin - geometry.origin_mm()), s);
+  const Vec3 d = div(index_from_world * ray.direction, s);
+  return {{float(o.x), float(o.y), float(o.z)}, {float(d.x), float(d.y), float(d.z)}};
+}
+
+template <class Field>
+RenderResult cast_all(const Field& field, const Volume& geometry, const RayContext& ctx, const RenderParams& p,
+                      Clock::time_point start, double preprocess_ms) {
+  const Camera camera = Camera::fit(p.camera, geometry, p.width, p.height);
+  const Box box = index_box(geometry);
+  RenderResult result;
+  result.image = {p.width, p.height, 4, std::vector<float>(std::size_t(p.width) * p.height * 4, 0.0f)};
+  result.depth_mm.assign(std::size_t(p.width) * p.height, INFINITY);
+
+  const int tiles_x = (p.width + kTile - 1) / kTile, tiles_y = (p.height + kTile - 1) / kTile;
+  const int threads = p.threads > 0 ? p.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::enumerable_thread_specific<RayCounters> per_thread;
+  TickCalibration calibration;
+  const Clock::time_point cast_start = Clock::now();
+
+  auto render_tile = [&](int tile) {
+    RayCounters& counters = per_thread.local();
+    const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    for (int py = y0; py < std::min(y0 + kTile, p.height); ++py) {
+      for (int px = x0; px < std::min(x0 + kTile, p.width); ++px) {
+        const std::uint64_t setup = stage_ticks();
+        const Ray world_ray = camera.ray(px, py);
+        const IndexRay ray = to_index(world_ray, geometry);
+        double t_enter, t_exit;
+        const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
+        const bool hit = intersect_box(index_ray, box, &t_enter, &t_exit);
+        counters.sampling_ticks += stage_ticks() - setup;
+        if (!hit) continue;
+        ++counters.rays;
+        const float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
+        const Vec3 view = world_ray.direction;
+        PixelOut out;
+        switch (p.mode) {
+          case RenderMode::fixed:
+            out = march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
+            break;
+          case RenderMode::mip:
+            out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
+          case RenderMode::iso:
+            out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
+            break;
+        }
+        float* dst = &result.image.pixels[(std::size_t(py) * p.width + px) * 4];
+        dst[0] = out.color.r;
+        dst[1] = out.color.g;
+        dst[2] = out.color.b;
+        dst[3] = out.color.a;
+        result.depth_mm[std::size_t(py) * p.width + px] = out.depth_mm;
+      }
+    }
+  };
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int tile = r.begin(); tile != r.end(); ++tile) render_tile(tile);
+    });
+  });
+  const double cast_ms = ms_since(cast_start);
+
+  RenderStats& stats = result.stats;
+  stats.pixels = std::int64_t(p.width) * p.height;
+  stats.threads = threads;
+  std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
+  for (const RayCounters& c : per_thread) {
+    stats.rays += c.rays;
+    stats.samples += c.samples;
+    stats.terminated_early += c.terminated_early;
+    stats.refine_samples += c.refine_samples;
+    sampling_ticks += c.sampling_ticks;
+    drawing_ticks += c.drawing_ticks;
+  }
+  const double tick_ms = calibration.ticks_per_ms() * threads;
+  stats.times.preprocess_ms = preprocess_ms;
+  stats.times.sampling_ms = double(sampling_ticks) / tick_ms;
+  stats.times.drawing_ms = double(drawing_ticks) / tick_ms;
+  stats.times.total_ms = ms_since(start);
+  (void)cast_ms;
+  return result;
+}
+
+template <class T, Filter F>
+RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
+                           Clock::time_point start, double preprocess_ms) {
+  return cast_all(VoxelField<T, F>{GridView<T>(volume)}, volume, ctx, p, start, preprocess_ms);
+}
+
+}  // namespace
+
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params) {
+  const Clock::time_point start = Clock::now();
+  validate(params);
+  if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
+  const TfTable table = TfTable::build(tf, volume.value_min(), volume.value_max());
+  const RayContext ctx = make_context(volume, tf, params, table);
+  const double preprocess_ms = ms_since(start);
+  return visit_scalar(volume.type(), [&](auto tag) {
+    using T = decltype(tag);
+    return params.filter == Filter::nearest ? render_voxels<T, Filter::nearest>(volume, ctx, params, start, preprocess_ms)
+                                            : render_voxels<T, Filter::trilinear>(volume, ctx, params, start, preprocess_ms);
+  });
+}
+
+RenderResult render_analytic(const Volume& geometry, const WorldField& field, const TransferFunction& tf,
+                             const RenderParams& params) {
+  const Clock::time_point start = Clock::now();
+  validate(params);
+  const TfTable table = TfTable::build(tf, tf.value_lo(), tf.value_hi());
+  const RayContext ctx = make_context(geometry, tf, params, table);
+  const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm()};
+  return cast_all(analytic, geometry, ctx, params, start, ms_since(start));
+}
+
+}  // namespace dasray

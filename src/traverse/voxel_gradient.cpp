@@ -1,0 +1,21 @@
+#include <algorithm>
+
+#include "dasray/sampling.h"
+
+namespace dasray {
+
+Vec3 voxel_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k) {
+  const Dims d = volume.dims();
+  const std::int64_t at[3] = {i, j, k}, n[3] = {d.x, d.y, d.z};
+  Vec3 g;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::int64_t lo[3] = {i, j, k}, hi[3] = {i, j, k};
+    lo[axis] = std::max<std::int64_t>(at[axis] - 1, 0);
+    hi[axis] = std::min<std::int64_t>(at[axis] + 1, n[axis] - 1);
+    const double span = static_cast<double>(hi[axis] - lo[axis]);
+    g[axis] = span > 0 ? (volume.value_at(hi[0], hi[1], hi[2]) - volume.value_at(lo[0], lo[1], lo[2])) / span : 0.0;
+  }
+  return g;
+}
+
+}  // namespace dasray

@@ -1,0 +1,173 @@
+// The fixed-step baseline against analytic answers: Beer–Lambert, a sphere's hit depth,
+// Marschner–Lobb convergence, and determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "dasray/phantom.h"
+#include "dasray/render.h"
+#include "render_test_support.h"
+
+using namespace dasray;
+
+namespace {
+
+RenderParams orthographic_params(int size) {
+  RenderParams p;
+  p.width = p.height = size;
+  p.camera.orthographic = true;
+  p.shading.enabled = false;
+  p.early_termination = false;
+  return p;
+}
+
+TransferFunction constant_tf(double value, float opacity) {
+  return TransferFunction({{value - 1, {1, 1, 1, opacity}}, {value + 1, {1, 1, 1, opacity}}});
+}
+
+}  // namespace
+
+// A constant medium of per-voxel opacity a over L voxels must give 1 - (1 - a)^L = 1 - exp(-sigma L)
+// whatever the step, including the final partial step and with jitter on.
+TEST(FixedStep, ConstantMediumMatchesBeerLambert) {
+  const Volume v = make_constant({32, 32, 32}, 5.0);
+  const float a = 0.02f;
+  const double expected = 1.0 - std::pow(1.0 - a, 32.0);
+  for (double step : {0.25, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0}) {
+    for (bool jitter : {false, true}) {
+      RenderParams p = orthographic_params(33);
+      p.step_voxels = step;
+      p.jitter = jitter;
+      const RenderResult r = render(v, constant_tf(5.0, a), p);
+      // The central pixel looks straight down y through the 32-voxel box.
+      EXPECT_NEAR(r.image.at(16, 16, 3), expected, 1e-3) << "step " << step << " jitter " << jitter;
+    }
+  }
+}
+
+TEST(FixedStep, AnisotropicSpacingCountsMillimetres) {
+  // 16 voxels of 2 mm along y = 32 mm = 32 "voxels" of the smallest (1 mm) spacing.
+  Volume v = make_constant({16, 16, 16}, 5.0);
+  v.set_spacing_mm({1, 2, 1});
+  RenderParams p = orthographic_params(33);
+  p.step_voxels = 0.5;
+  const RenderResult r = render(v, constant_tf(5.0, 0.02f), p);
+  EXPECT_NEAR(r.image.at(16, 16, 3), 1.0 - std::pow(0.98, 32.0), 1e-3);
+}
+
+TEST(FirstHitIso, SphereDepthMatchesTheAnalyticDepth) {
+  const int n = 64;
+  const double radius = 24;
+  const Volume v = make_sphere_distance(n, radius);
+  RenderParams p = orthographic_params(64);
+  p.mode = RenderMode::iso;
+  p.isovalue = 0.0;
+  p.step_voxels = 0.5;
+  const TransferFunction tf({{-1, {1, 1, 1, 1}}, {1, {1, 1, 1, 1}}});
+  const RenderResult r = render(v, tf, p);
+  const Camera cam = Camera::fit(p.camera, v, p.width, p.height);
+  const Vec3 centre{(n - 1) / 2.0, (n - 1) / 2.0, (n - 1) / 2.0};
+  int checked = 0;
+  double worst = 0;
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      const Ray ray = cam.ray(x, y);
+      const Vec3 to_c = centre - ray.origin;
+      const double along = dot(to_c, ray.direction);
+      const double perp2 = dot(to_c, to_c) - along * along;
+      if (perp2 > std::pow(0.9 * radius, 2)) continue;  // skip grazing rays
+      const double analytic = along - std::sqrt(radius * radius - perp2);
+      worst = std::max(worst, std::fabs(r.depth_mm[y * p.width + x] - analytic));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_LT(worst, 0.02) << "worst depth error in voxels";
+}
+
+TEST(FixedStep, MarschnerLobbConvergesWithResolution) {
+  const TransferFunction tf({{0.30, {0.9f, 0.9f, 0.9f, 0.0f}},
+                             {0.50, {0.9f, 0.7f, 0.4f, 0.35f}},
+                             {0.70, {1.0f, 1.0f, 1.0f, 0.8f}}});
+  const WorldField analytic = [](Vec3 p) { return marschner_lobb(p.x, p.y, p.z); };
+  std::vector<double> psnrs;
+  for (int n : {41, 64, 128}) {
+    const Volume sampled = make_marschner_lobb(n);
+    RenderParams p;
+    p.width = p.height = 96;
+    p.step_voxels = 0.05;
+    p.camera.elevation_deg = 30;
+    p.camera.azimuth_deg = 20;
+    const ImageF a = render(sampled, tf, p).image;
+    const ImageF b = render_analytic(sampled, analytic, tf, p).image;
+    psnrs.push_back(test::psnr_rgb8(a, b));
+  }
+  RecordProperty("psnr_41", std::to_string(psnrs[0]));
+  RecordProperty("psnr_64", std::to_string(psnrs[1]));
+  RecordProperty("psnr_128", std::to_string(psnrs[2]));
+  std::printf("Marschner-Lobb PSNR vs analytic: 41^3 %.2f dB, 64^3 %.2f dB, 128^3 %.2f dB\n", psnrs[0], psnrs[1],
+              psnrs[2]);
+  EXPECT_LT(psnrs[0], psnrs[1]);
+  EXPECT_LT(psnrs[1], psnrs[2]);
+  EXPECT_GE(psnrs[2], 30.0);
+}
+
+TEST(Render, ImageIsBitIdenticalForAnyThreadCount) {
+  const Volume v = make_shepp_logan(64);
+  const TransferFunction tf = make_preset("ct-bone", v);
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::mip, RenderMode::iso}) {
+    RenderParams p;
+    p.width = p.height = 80;
+    p.mode = mode;
+    p.threads = 1;
+    const RenderResult one = render(v, tf, p);
+    p.threads = 2;
+    const RenderResult two = render(v, tf, p);
+    ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
+    EXPECT_EQ(0, std::memcmp(one.image.pixels.data(), two.image.pixels.data(), one.image.pixels.size() * 4));
+    EXPECT_EQ(one.stats.samples, two.stats.samples);
+  }
+}
+
+TEST(FixedStep, EarlyTerminationStopsAtAnOpaqueSlab) {
+  // An opaque slab filling y >= 8 of a 32^3 box: rays along +y stop a step or so past its face.
+  const Volume v = make_box({32, 32, 32}, {0, 8, 0}, {31, 31, 31});
+  RenderParams p = orthographic_params(32);
+  p.early_termination = true;
+  p.jitter = false;
+  p.step_voxels = 0.5;
+  const TransferFunction tf({{0.5, {1, 1, 1, 0}}, {1.0, {1, 1, 1, 1}}});
+  const RenderResult r = render(v, tf, p);
+  EXPECT_EQ(r.stats.terminated_early, r.stats.rays);
+  // Without termination each ray takes 64 samples; with it at most the chunk that reached the slab.
+  EXPECT_LT(r.stats.samples_per_ray(), 64.0);
+  EXPECT_GT(r.image.at(16, 16, 3), 0.99f);
+}
+
+TEST(Mip, ReturnsTheWindowedMaximum) {
+  Volume v = make_constant({16, 16, 16}, 0.0);
+  v.set_value(8, 8, 8, 10.0);
+  v.update_range();
+  RenderParams p = orthographic_params(31);
+  p.mode = RenderMode::mip;
+  p.filter = Filter::nearest;
+  const TransferFunction tf({{0, {1, 1, 1, 0}}, {10, {1, 1, 1, 1}}});
+  const RenderResult r = render(v, tf, p);
+  // Pixel (15, 15) looks through voxel (8, *, 8)'s neighbourhood; nearest sampling sees the 10.
+  float brightest = 0;
+  for (int y = 0; y < 31; ++y)
+    for (int x = 0; x < 31; ++x) brightest = std::max(brightest, r.image.at(x, y, 0));
+  EXPECT_FLOAT_EQ(brightest, 1.0f);
+  EXPECT_FLOAT_EQ(r.image.at(2, 2, 0), 0.0f);
+}
+
+TEST(Render, RejectsBadParameters) {
+  const Volume v = make_constant({4, 4, 4}, 1.0);
+  RenderParams p;
+  p.step_voxels = 0;
+  EXPECT_THROW(render(v, constant_tf(1, 0.1f), p), Error);
+  p = {};
+  p.width = -3;
+  EXPECT_THROW(render(v, constant_tf(1, 0.1f), p), Error);
+}
