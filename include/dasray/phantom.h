@@ -8,7 +8,9 @@ namespace dasray {
 
 // 3D Shepp–Logan head phantom (Kak & Slaney's ten ellipsoids, original densities) in
 // Hounsfield-like units: HU = 1000 * (density - 1), so air -1000, skull ~1000, brain ~20.
-// int16, n^3 voxels over [-1, 1]^3 with isotropic spacing 1 mm. Throws argument if n < 2.
+// int16, n^3 voxels, isotropic spacing 1 mm, origin -(n-1)/2 so the centre is at world 0.
+// Phantom +y (the frontal bone) is anterior, i.e. LPS -y (low j); +z is superior.
+// Throws argument if n < 2 or n > 1024.
 Volume make_shepp_logan(int n = 256);
 
 // Marschner & Lobb (1994) test signal on [-1, 1]^3, f_M = 6, alpha = 0.25; values in [0, 1],
