@@ -57,10 +57,10 @@ TEST(FixedStep, AnisotropicSpacingCountsMillimetres) {
 }
 
 TEST(FirstHitIso, SphereDepthMatchesTheAnalyticDepth) {
-  const int n = 64;
-  const double radius = 24;
+  const int n = 72;
+  const double radius = 30;
   const Volume v = make_sphere_distance(n, radius);
-  RenderParams p = orthographic_params(64);
+  RenderParams p = orthographic_params(128);
   p.mode = RenderMode::iso;
   p.isovalue = 0.0;
   p.step_voxels = 0.5;

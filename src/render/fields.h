@@ -13,16 +13,21 @@ struct VoxelField {
   Vec3f gradient(Vec3f p) const { return gradient_central<T, F>(grid, p); }
 };
 
-// Evaluates a world-space function at index-space points; central differences over one
-// voxel for the gradient, the same stencil VoxelField uses, so shading is comparable.
+// Evaluates a world-space function at index-space points. It follows the voxel field's
+// conventions so that the two differ only by reconstruction error: positions clamp to the
+// grid's extent [0, n-1] (the half-voxel border repeats the edge), and the gradient is the
+// same one-voxel central difference.
 struct AnalyticField {
   const WorldField* field;
   Vec3 origin_mm;
   Mat3 world_from_scaled;  // direction cosines
   Vec3 spacing_mm;
+  Vec3f max_index;  // n - 1 per axis
 
   double at(Vec3f p) const {
-    return (*field)(origin_mm + world_from_scaled * mul(Vec3{p.x, p.y, p.z}, spacing_mm));
+    const Vec3 q{detail::clampf(p.x, 0.0f, max_index.x), detail::clampf(p.y, 0.0f, max_index.y),
+                 detail::clampf(p.z, 0.0f, max_index.z)};
+    return (*field)(origin_mm + world_from_scaled * mul(q, spacing_mm));
   }
   float value(Vec3f p) const { return static_cast<float>(at(p)); }
   Vec3f gradient(Vec3f p) const {

@@ -89,7 +89,6 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   const int threads = p.threads > 0 ? p.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::enumerable_thread_specific<RayCounters> per_thread;
   TickCalibration calibration;
-  const Clock::time_point cast_start = Clock::now();
 
   auto render_tile = [&](int tile) {
     RayCounters& counters = per_thread.local();
@@ -134,7 +133,6 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
       for (int tile = r.begin(); tile != r.end(); ++tile) render_tile(tile);
     });
   });
-  const double cast_ms = ms_since(cast_start);
 
   RenderStats& stats = result.stats;
   stats.pixels = std::int64_t(p.width) * p.height;
@@ -153,7 +151,6 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   stats.times.sampling_ms = double(sampling_ticks) / tick_ms;
   stats.times.drawing_ms = double(drawing_ticks) / tick_ms;
   stats.times.total_ms = ms_since(start);
-  (void)cast_ms;
   return result;
 }
 
@@ -185,7 +182,9 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
   validate(params);
   const TfTable table = TfTable::build(tf, tf.value_lo(), tf.value_hi());
   const RayContext ctx = make_context(geometry, tf, params, table);
-  const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm()};
+  const Dims d = geometry.dims();
+  const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm(),
+                               {float(d.x - 1), float(d.y - 1), float(d.z - 1)}};
   return cast_all(analytic, geometry, ctx, params, start, ms_since(start));
 }
 
