@@ -20,6 +20,7 @@ struct RenderOptions {
   VolumeSource source;
   std::string mode = "fixed";
   std::string filter = "trilinear";
+  std::string step_gradient = "nearest";
   std::string preset;
   std::string tf_file;
   double window = 0, level = 0;
@@ -66,7 +67,7 @@ nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOpti
           {"samples", s.samples},
           {"samples_per_ray", s.samples_per_ray()},
           {"terminated_early", s.terminated_early},
-          {"refine_samples", s.refine_samples},
+          {"bisection_iterations", s.bisection_iterations},
           {"threads", s.threads},
           {"mode", o.mode},
           {"step", o.params.step_voxels},
@@ -87,8 +88,10 @@ int run_render(RenderOptions& o) {
   p.width = width;
   p.height = height;
   p.mode = std::map<std::string, RenderMode>{{"fixed", RenderMode::fixed}, {"mip", RenderMode::mip},
-                                             {"iso", RenderMode::iso}}
+                                             {"iso", RenderMode::iso},     {"das", RenderMode::das},
+                                             {"das-iso", RenderMode::das_iso}}
                .at(o.mode);
+  p.das.step_gradient = o.step_gradient == "trilinear" ? Filter::trilinear : Filter::nearest;
   p.filter = o.filter == "nearest" ? Filter::nearest : Filter::trilinear;
   p.jitter = !o.no_jitter;
   p.early_termination = !o.no_early_termination;
@@ -120,8 +123,22 @@ void add_render_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
   o->source.add_options(*cmd);
-  cmd->add_option("--mode", o->mode, "fixed (Levoy compositing), mip, iso (first-hit isosurface)")
-      ->check(CLI::IsMember({"fixed", "mip", "iso"}));
+  cmd->add_option("--mode", o->mode,
+                  "fixed (Levoy compositing), mip, iso (first-hit isosurface), das (dynamic adaptive sampling), "
+                  "das-iso (first DAS crossing)")
+      ->check(CLI::IsMember({"fixed", "mip", "iso", "das", "das-iso"}));
+  cmd->add_option("--d1", o->params.das.d1, "DAS smallest step D1 (voxels)")->check(CLI::Range(0.001, 64.0));
+  cmd->add_option("--d2", o->params.das.d2, "DAS largest step D2 (voxels)")->check(CLI::Range(0.001, 64.0));
+  cmd->add_option("--d-material", o->params.das.d_material,
+                  "DAS largest step inside non-transparent material (voxels; 0 = D2, the paper)")
+      ->check(CLI::Range(0.0, 64.0));
+  cmd->add_flag("--shade-from-table", o->params.das.shade_from_table,
+                "DAS: shade with the precomputed gradient table (faster, differs from the reference)");
+  cmd->add_option("--epsilon", o->params.das.epsilon, "DAS bisection tolerance (voxels)")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-iterations", o->params.das.max_iterations, "DAS bisection iteration cap")
+      ->check(CLI::Range(0, 64));
+  cmd->add_option("--step-gradient", o->step_gradient, "DAS step gradient: nearest (the paper) or trilinear")
+      ->check(CLI::IsMember({"nearest", "trilinear"}));
   cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
       ->check(CLI::IsMember({"trilinear", "nearest"}));
   cmd->add_option("--preset", o->preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
@@ -135,7 +152,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
   cmd->add_option("--step", o->params.step_voxels, "Step in voxels (smallest spacing)")->check(CLI::Range(0.001, 64.0));
   cmd->add_option("--threads", o->params.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
-  cmd->add_option("--iso", o->isovalue, "Isovalue for --mode iso (default: the TF's first opaque value)");
+  cmd->add_option("--iso", o->isovalue, "Isovalue T for iso and DAS modes (default: the TF's first opaque value)");
   cmd->add_option("--termination-opacity", o->params.termination_opacity, "Early ray termination threshold")
       ->check(CLI::Range(0.01, 1.0));
   cmd->add_flag("--no-jitter", o->no_jitter, "Start every ray at the segment midpoint (shows wood grain)");

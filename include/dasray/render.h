@@ -14,8 +14,26 @@
 namespace dasray {
 
 // fixed: Levoy-style emission-absorption at a fixed step; mip: maximum intensity projection;
-// iso: first-hit isosurface at `isovalue`, refined by bisection.
-enum class RenderMode { fixed, mip, iso };
+// iso: first-hit isosurface at `isovalue`, refined by bisection; das: the paper's dynamic
+// adaptive sampling (eq. 7-9) with crossings refined by Algorithm 1 and composited by
+// eq. 12-14; das_iso: the first DAS crossing only, as an opaque surface.
+enum class RenderMode { fixed, mip, iso, das, das_iso };
+
+// Parameters of ray-casting DAS (docs/ALGORITHM.md explains the defaults).
+struct DasParams {
+  float d1 = 0.25f;  // smallest step, voxels (eq. 9's D1)
+  float d2 = 2.0f;   // largest step, voxels (eq. 9's D2)
+  // Our extension: the largest step where the current sample is not transparent. Eq. 9 alone
+  // takes D2 inside material (x < 0 there), which undersamples the TF; 0 disables the cap
+  // (the paper's behaviour).
+  float d_material = 0.5f;
+  float epsilon = 0.01f;  // bisection stops when the bracket is shorter (voxels)
+  int max_iterations = 10;  // bisection cap (Algorithm 1's "Total")
+  Filter step_gradient = Filter::nearest;  // the paper takes the nearest table entry
+  // Shade from the gradient table (trilinear, cheap) instead of the central differences of
+  // the reconstructed field that the fixed-step reference uses (same shading, comparable).
+  bool shade_from_table = false;
+};
 
 // Blinn–Phong with a headlight (light at the eye, so the half vector is the view vector).
 struct Shading {
@@ -35,6 +53,7 @@ struct RenderParams {
   Shading shading;
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
+  DasParams das;
   int threads = 0;  // 0: all cores
 };
 
@@ -49,7 +68,7 @@ struct RenderStats {
   std::int64_t rays = 0;             // rays that met the volume's box
   std::int64_t samples = 0;          // field evaluations that placed a sample on a ray
   std::int64_t terminated_early = 0; // rays stopped by the opacity threshold
-  std::int64_t refine_samples = 0;   // extra evaluations spent refining isosurface hits
+  std::int64_t bisection_iterations = 0;  // field evaluations spent refining isosurface hits
   int threads = 0;
   StageTimes times;
   double samples_per_ray() const { return rays ? double(samples) / double(rays) : 0.0; }
@@ -61,8 +80,13 @@ struct RenderResult {
   RenderStats stats;
 };
 
-// Renders `volume` as seen by a camera fitted to it. Throws argument on bad parameters.
-RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params);
+class GradientTable;
+
+// Renders `volume` as seen by a camera fitted to it. The DAS modes need the volume's gradient
+// table: pass one built earlier (an interactive caller keeps it), or nullptr to build it here,
+// timed as preprocessing. Throws argument on bad parameters.
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
+                    const GradientTable* gradients = nullptr);
 
 // The slow reference path: the same renderer, but every sample evaluates `field` at the
 // sample's world position (mm) instead of interpolating voxels. `geometry` supplies the box,

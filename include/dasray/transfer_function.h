@@ -1,6 +1,7 @@
 #pragma once
 // Transfer functions: piecewise-linear colour and opacity over the data value, CT presets,
 // JSON files, window/level, and the float lookup table the per-sample loop reads.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -65,14 +66,15 @@ struct TfTable {
   // Builds a table of `size` entries over the TF's domain, widened to [lo, hi] if given.
   static TfTable build(const TransferFunction& tf, double lo, double hi, int size = 4096);
 
-  // Nearest-entry lookup; values outside the domain clamp to the end entries.
-  const Rgba& lookup(float v) const {
+  // Index of the nearest entry; values outside the domain clamp to the end entries.
+  std::uint32_t index(float v) const {
     float x = (v - value_lo) * scale;
     x = x < 0.0f ? 0.0f : x;
     const float last = static_cast<float>(entries.size() - 1);
     x = x > last ? last : x;
-    return entries[static_cast<std::size_t>(x + 0.5f)];
+    return static_cast<std::uint32_t>(x + 0.5f);
   }
+  const Rgba& lookup(float v) const { return entries[index(v)]; }
 };
 
 }  // namespace dasray

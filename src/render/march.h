@@ -8,6 +8,7 @@
 // reads per chunk, and keeps each stage a tight loop.
 #include <cmath>
 
+#include "dasray/das.h"
 #include "ray_context.h"
 #include "shading.h"
 #include "stage_clock.h"
@@ -34,49 +35,52 @@ inline void composite_over(Rgba* acc, const Rgba& c, float alpha) {
 // [t0 + k dt, t0 + (k + 1) dt] clipped to t1, and sits at `offset` (jitter, or 0.5 for the
 // midpoint) within it; its opacity is corrected for the segment's true length, so the last,
 // shorter segment is exact too (Beer–Lambert for a constant medium).
+//
+// Early termination is decided in the sampling stage from the optical depth
+// tau = sum(sigma * length): the composited opacity is exactly 1 - exp(-tau), so sampling
+// stops at the sample that makes the ray opaque and no sample is wasted past it.
 template <class Field>
 PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& ray, Vec3 view, float t0,
                      float t1, float offset, RayCounters* counters) {
   PixelOut out;
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
-  float values[kChunk], lengths[kChunk];
+  const TfTable& table = *ctx.table;
+  float lengths[kChunk];
+  std::uint32_t entries[kChunk];
   Vec3f points[kChunk];
-  for (std::int64_t k0 = 0; k0 < n; k0 += kChunk) {
-    const int m = static_cast<int>(n - k0 < kChunk ? n - k0 : kChunk);
+  float tau = 0;
+  bool opaque = false;
+  for (std::int64_t k0 = 0; k0 < n && !opaque; k0 += kChunk) {
+    const int chunk = static_cast<int>(n - k0 < kChunk ? n - k0 : kChunk);
     const std::uint64_t c0 = stage_ticks();
-    for (int i = 0; i < m; ++i) {
-      const float seg_start = t0 + static_cast<float>(k0 + i) * dt;
+    int m = 0;
+    while (m < chunk) {
+      const float seg_start = t0 + static_cast<float>(k0 + m) * dt;
       const float seg_len = std::fmin(dt, t1 - seg_start);
-      points[i] = ray.at(seg_start + offset * seg_len);
-      values[i] = field.value(points[i]);
-      lengths[i] = seg_len;
-    }
-    const std::uint64_t c1 = stage_ticks();
-    counters->samples += m;
-    bool opaque = false;
-    for (int i = 0; i < m; ++i) {
-      const float x = (values[i] - ctx.table->value_lo) * ctx.table->scale;
-      const float last = static_cast<float>(ctx.table->entries.size() - 1);
-      const std::size_t e = static_cast<std::size_t>((x < 0 ? 0 : (x > last ? last : x)) + 0.5f);
-      const Rgba& entry = ctx.table->entries[e];
-      if (entry.a <= 0.0f) continue;
-      const float alpha = lengths[i] == dt ? ctx.nominal_alpha[e]
-                                           : 1.0f - std::exp(-entry.a * lengths[i] / ctx.voxel_mm);
-      const Rgba lit = shade(ctx, entry, field.gradient(points[i]), view);
-      composite_over(&out.color, lit, alpha);
-      if (ctx.early_termination && out.color.a >= ctx.termination_opacity) {
+      points[m] = ray.at(seg_start + offset * seg_len);
+      entries[m] = table.index(field.value(points[m]));
+      lengths[m] = seg_len;
+      tau += table.entries[entries[m]].a * seg_len;
+      ++m;
+      if (tau >= ctx.termination_depth_mm) {
         opaque = true;
         break;
       }
     }
+    const std::uint64_t c1 = stage_ticks();
+    counters->samples += m;
+    for (int i = 0; i < m; ++i) {
+      const Rgba& entry = table.entries[entries[i]];
+      if (entry.a <= 0.0f) continue;
+      const float alpha = lengths[i] == dt ? ctx.nominal_alpha[entries[i]]
+                                           : 1.0f - std::exp(-entry.a * lengths[i] / ctx.voxel_mm);
+      composite_over(&out.color, shade(ctx, entry, field.gradient(points[i]), view), alpha);
+    }
     counters->sampling_ticks += c1 - c0;
     counters->drawing_ticks += stage_ticks() - c1;
-    if (opaque) {
-      ++counters->terminated_early;
-      break;
-    }
   }
+  if (opaque) ++counters->terminated_early;
   return out;
 }
 
@@ -106,25 +110,15 @@ PixelOut march_mip(const Field& field, const RayContext& ctx, const IndexRay& ra
   return out;
 }
 
-// Bisection between a bracket [ta, tb] whose ends lie on opposite sides of the isovalue,
-// then a final linear interpolation inside the last bracket. Returns t of the crossing.
+// Refines a crossing bracketed by [ta, tb] with Algorithm 1 (bisection, then linear
+// interpolation in the last bracket), capped at the iso mode's iteration count.
 template <class Field>
 float refine_crossing(const Field& field, const RayContext& ctx, const IndexRay& ray, float ta, float fa,
                       float tb, float fb, RayCounters* counters) {
-  for (int it = 0; it < ctx.iso_refine_iterations; ++it) {
-    const float tm = 0.5f * (ta + tb);
-    const float fm = field.value(ray.at(tm)) - ctx.isovalue;
-    ++counters->refine_samples;
-    if ((fm < 0) == (fa < 0)) {
-      ta = tm;
-      fa = fm;
-    } else {
-      tb = tm;
-      fb = fm;
-    }
-  }
-  const float denom = fb - fa;
-  return denom != 0 ? ta + (tb - ta) * (-fa / denom) : 0.5f * (ta + tb);
+  const auto f = [&](float t) { return field.value(ray.at(t)) - ctx.isovalue; };
+  const Crossing c = bisect_crossing(f, ta, fa, tb, fb, 0.0f, ctx.iso_refine_iterations);
+  counters->bisection_iterations += c.iterations;
+  return c.t;
 }
 
 // First-hit isosurface: step until the value crosses the isovalue (either direction), refine,

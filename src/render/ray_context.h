@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "dasray/render.h"
+#include "dasray/sampling.h"
 
 namespace dasray {
 
@@ -20,12 +21,17 @@ struct RayContext {
   std::vector<float> nominal_alpha;  // alpha of each table entry over one full step
   float step_mm = 1;                 // fixed step along the ray
   float voxel_mm = 1;                // the length opacities are specified for
-  float termination_opacity = 0.99f;
-  bool early_termination = true;
+  // Optical depth (sigma-weighted mm, sigma per voxel) at which a ray counts as opaque:
+  // -ln(1 - termination opacity) * voxel_mm, or +inf without early termination.
+  float termination_depth_mm = INFINITY;
   Shading shading;
   float isovalue = 0;
   Rgba iso_color;
   int iso_refine_iterations = 12;
+  // DAS, converted to mm.
+  float das_d1_mm = 0, das_d2_mm = 0, das_material_mm = 0, das_epsilon_mm = 0;
+  int das_max_iterations = 10;
+  bool das_shade_from_table = false;
   float mip_lo = 0, mip_scale = 1;  // intensity = (v - lo) * scale
   // gradient_world = world_from_index_gradient * gradient_index (direction / spacing).
   Mat3 world_from_index_gradient;
@@ -33,7 +39,7 @@ struct RayContext {
 
 // Per-thread counters, summed after the render.
 struct RayCounters {
-  std::int64_t rays = 0, samples = 0, terminated_early = 0, refine_samples = 0;
+  std::int64_t rays = 0, samples = 0, terminated_early = 0, bisection_iterations = 0;
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
 };
 

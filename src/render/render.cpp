@@ -13,7 +13,9 @@
 
 #include "dasray/error.h"
 #include "fields.h"
+#include "dasray/gradient_table.h"
 #include "march.h"
+#include "march_das.h"
 
 namespace dasray {
 namespace {
@@ -36,6 +38,12 @@ void validate(const RenderParams& p) {
   if (p.threads < 0 || p.threads > 1024) bad("threads " + std::to_string(p.threads) + ": expected 0..1024");
   if (p.iso_refine_iterations < 0 || p.iso_refine_iterations > 64)
     bad("iso refinement iterations: expected 0..64");
+  const DasParams& d = p.das;
+  if (!(d.d1 > 0 && d.d2 >= d.d1 && d.d2 <= 64))
+    bad("DAS steps D1 " + std::to_string(d.d1) + ", D2 " + std::to_string(d.d2) + ": expected 0 < D1 <= D2 <= 64 voxels");
+  if (!(d.d_material >= 0)) bad("DAS material step: expected >= 0 voxels");
+  if (!(d.epsilon > 0) || d.max_iterations < 0 || d.max_iterations > 64)
+    bad("DAS bisection: expected epsilon > 0 and 0..64 iterations");
 }
 
 // The preprocessing stage of the baseline: classification table and ray-space constants.
@@ -48,14 +56,21 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.nominal_alpha.resize(table.entries.size());
   for (std::size_t i = 0; i < table.entries.size(); ++i)
     ctx.nominal_alpha[i] = 1.0f - std::exp(-table.entries[i].a * ctx.step_mm / ctx.voxel_mm);
-  ctx.termination_opacity = static_cast<float>(p.termination_opacity);
-  ctx.early_termination = p.early_termination;
+  ctx.termination_depth_mm = p.early_termination && p.termination_opacity < 1
+                                 ? static_cast<float>(-std::log(1.0 - p.termination_opacity)) * ctx.voxel_mm
+                                 : INFINITY;
   ctx.shading = p.shading;
   const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
   ctx.isovalue = static_cast<float>(iso);
   const Rgba c = tf.evaluate(iso);
   ctx.iso_color = {c.r, c.g, c.b, 1.0f};
   ctx.iso_refine_iterations = p.iso_refine_iterations;
+  ctx.das_d1_mm = p.das.d1 * ctx.voxel_mm;
+  ctx.das_d2_mm = p.das.d2 * ctx.voxel_mm;
+  ctx.das_material_mm = (p.das.d_material > 0 ? std::fmin(p.das.d_material, p.das.d2) : p.das.d2) * ctx.voxel_mm;
+  ctx.das_epsilon_mm = p.das.epsilon * ctx.voxel_mm;
+  ctx.das_max_iterations = p.das.max_iterations;
+  ctx.das_shade_from_table = p.das.shade_from_table;
   ctx.mip_lo = static_cast<float>(tf.value_lo());
   ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
   // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
@@ -78,7 +93,7 @@ IndexRay to_index(const Ray& ray, const Volume& geometry) {
 
 template <class Field>
 RenderResult cast_all(const Field& field, const Volume& geometry, const RayContext& ctx, const RenderParams& p,
-                      Clock::time_point start, double preprocess_ms) {
+                      const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
   const Camera camera = Camera::fit(p.camera, geometry, p.width, p.height);
   const Box box = index_box(geometry);
   RenderResult result;
@@ -117,6 +132,16 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           case RenderMode::iso:
             out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
+          case RenderMode::das:
+          case RenderMode::das_iso: {
+            const bool first_hit = p.mode == RenderMode::das_iso;
+            out = p.das.step_gradient == Filter::nearest
+                      ? march_das<Field, Filter::nearest>(field, *gradients, ctx, ray, view, float(t_enter),
+                                                          float(t_exit), offset, first_hit, &counters)
+                      : march_das<Field, Filter::trilinear>(field, *gradients, ctx, ray, view, float(t_enter),
+                                                            float(t_exit), offset, first_hit, &counters);
+            break;
+          }
         }
         float* dst = &result.image.pixels[(std::size_t(py) * p.width + px) * 4];
         dst[0] = out.color.r;
@@ -142,7 +167,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
     stats.rays += c.rays;
     stats.samples += c.samples;
     stats.terminated_early += c.terminated_early;
-    stats.refine_samples += c.refine_samples;
+    stats.bisection_iterations += c.bisection_iterations;
     sampling_ticks += c.sampling_ticks;
     drawing_ticks += c.drawing_ticks;
   }
@@ -156,23 +181,33 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
 
 template <class T, Filter F>
 RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
-                           Clock::time_point start, double preprocess_ms) {
-  return cast_all(VoxelField<T, F>{GridView<T>(volume)}, volume, ctx, p, start, preprocess_ms);
+                           const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
+  return cast_all(VoxelField<T, F>{GridView<T>(volume)}, volume, ctx, p, gradients, start, preprocess_ms);
 }
+
+bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
 
 }  // namespace
 
-RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params) {
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
+                    const GradientTable* gradients) {
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
+  // Preprocessing: the classification table and, for DAS, the gradient table (eq. 10).
   const TfTable table = TfTable::build(tf, volume.value_min(), volume.value_max());
   const RayContext ctx = make_context(volume, tf, params, table);
+  GradientTable built;
+  if (is_das(params.mode) && gradients == nullptr) {
+    built = GradientTable(volume);
+    gradients = &built;
+  }
   const double preprocess_ms = ms_since(start);
   return visit_scalar(volume.type(), [&](auto tag) {
     using T = decltype(tag);
-    return params.filter == Filter::nearest ? render_voxels<T, Filter::nearest>(volume, ctx, params, start, preprocess_ms)
-                                            : render_voxels<T, Filter::trilinear>(volume, ctx, params, start, preprocess_ms);
+    return params.filter == Filter::nearest
+               ? render_voxels<T, Filter::nearest>(volume, ctx, params, gradients, start, preprocess_ms)
+               : render_voxels<T, Filter::trilinear>(volume, ctx, params, gradients, start, preprocess_ms);
   });
 }
 
@@ -180,12 +215,14 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
                              const RenderParams& params) {
   const Clock::time_point start = Clock::now();
   validate(params);
+  if (is_das(params.mode))
+    throw Error(ErrorKind::unsupported, "the analytic reference renders fixed, mip and iso modes only");
   const TfTable table = TfTable::build(tf, tf.value_lo(), tf.value_hi());
   const RayContext ctx = make_context(geometry, tf, params, table);
   const Dims d = geometry.dims();
   const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm(),
                                {float(d.x - 1), float(d.y - 1), float(d.z - 1)}};
-  return cast_all(analytic, geometry, ctx, params, start, ms_since(start));
+  return cast_all(analytic, geometry, ctx, params, nullptr, start, ms_since(start));
 }
 
 }  // namespace dasray

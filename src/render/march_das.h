@@ -1,0 +1,106 @@
+#pragma once
+// Ray-casting DAS (§3.3–3.4): the step to the next sample is predicted from the gradient
+// table (eq. 8), clamped to [D1, D2] (eq. 9); a sign change of g - T between two samples is
+// refined by bisection (Algorithm 1); pieces are composited front to back (eq. 12–14) with
+// the opacity corrected for each piece's own length.
+//
+// The paper's compositing symbols, as this code uses them (see docs/ALGORITHM.md):
+//   P_i, Q_i   opacity and colour of piece i: alpha (length-corrected) and the shaded TF colour;
+//   P'_i Q'_i  accumulated (premultiplied) colour before the piece, P'_i its opacity: acc;
+//   G_i        the opacity already in front of the piece, G_i = P'_i, so 1 - G_i is the
+//              transmittance; eq. 12/13 are then the "over" operator in composite_over().
+#include <cmath>
+
+#include "dasray/das.h"
+#include "dasray/gradient_table.h"
+#include "march.h"
+
+namespace dasray {
+
+// One stretch of a ray with a single classification.
+struct DasPiece {
+  Vec3f point;          // where it is shaded
+  float length;         // mm
+  std::uint32_t entry;  // its TF table entry
+};
+
+// das (first_hit_only = false): pieces are classified and composited; early termination is
+// decided while sampling from the optical depth, as in march_fixed. das_iso: the first
+// crossing is returned as an opaque shaded surface.
+template <class Field, Filter StepGradient>
+PixelOut march_das(const Field& field, const GradientTable& gradients, const RayContext& ctx, const IndexRay& ray,
+                   Vec3 view, float t0, float t1, float offset, bool first_hit_only, RayCounters* counters) {
+  PixelOut out;
+  const TfTable& table = *ctx.table;
+  const float T = ctx.isovalue;
+  const float d1 = ctx.das_d1_mm / ctx.voxel_mm, d2 = ctx.das_d2_mm / ctx.voxel_mm;
+  const auto f = [&](float t) { return field.value(ray.at(t)) - T; };
+  // d/dt of the value along the ray, per voxel length: grad_index · dir_index * voxel_mm.
+  const Vec3f dir{ray.direction.x * ctx.voxel_mm, ray.direction.y * ctx.voxel_mm, ray.direction.z * ctx.voxel_mm};
+  auto shading_gradient = [&](Vec3f p) { return ctx.das_shade_from_table ? gradients.trilinear(p) : field.gradient(p); };
+
+  float t = std::fmin(t0 + offset * ctx.das_d1_mm, t1);
+  float v = field.value(ray.at(t));
+  std::int64_t samples = 1;
+  float tau = 0;
+  DasPiece pieces[kChunk + 1];
+  bool done = false, opaque = false;
+  while (!done && t < t1) {
+    // Sampling: choose positions (eq. 8–9), reconstruct values, refine crossings (Alg. 1).
+    const std::uint64_t c0 = stage_ticks();
+    int m = 0;
+    auto add_piece = [&](Vec3f point, float length, float value) {
+      const std::uint32_t e = table.index(value);
+      pieces[m++] = {point, length, e};
+      tau += table.entries[e].a * length;
+      if (tau >= ctx.termination_depth_mm) opaque = done = true;
+    };
+    while (m < kChunk && t < t1 && !done) {
+      const Vec3f p = ray.at(t);
+      const Vec3f g = StepGradient == Filter::nearest ? gradients.nearest(p) : gradients.trilinear(p);
+      const float derivative = g.x * dir.x + g.y * dir.y + g.z * dir.z;
+      float step = das_step(T, v, derivative, d1, d2) * ctx.voxel_mm;
+      if (table.lookup(v).a > 0.0f) step = std::fmin(step, ctx.das_material_mm);
+      const float tn = std::fmin(t + step, t1);
+      const float vn = field.value(ray.at(tn));
+      ++samples;
+      if ((v < T) != (vn < T)) {
+        const Crossing c = bisect_crossing(f, t, v - T, tn, vn - T, ctx.das_epsilon_mm, ctx.das_max_iterations);
+        counters->bisection_iterations += c.iterations;
+        if (first_hit_only) {
+          out.depth_mm = c.t;
+          done = true;
+          break;
+        }
+        // The crossing splits the segment: the near part keeps the near value, the far part
+        // starts exactly on the isosurface and is shaded there.
+        add_piece(p, c.t - t, v);
+        if (!done) add_piece(ray.at(c.t), tn - c.t, vn);
+      } else if (!first_hit_only) {
+        add_piece(p, tn - t, v);
+      }
+      t = tn;
+      v = vn;
+    }
+    const std::uint64_t c1 = stage_ticks();
+    // Drawing: shade and composite the pieces front to back (eq. 12–14).
+    for (int i = 0; i < m; ++i) {
+      const Rgba& entry = table.entries[pieces[i].entry];
+      if (entry.a <= 0.0f || pieces[i].length <= 0.0f) continue;
+      const float alpha = 1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm);
+      composite_over(&out.color, shade(ctx, entry, shading_gradient(pieces[i].point), view), alpha);
+    }
+    if (first_hit_only && !std::isinf(out.depth_mm)) {
+      const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(ray.at(out.depth_mm)), view);
+      out.color = {lit.r, lit.g, lit.b, 1.0f};
+      opaque = true;
+    }
+    counters->sampling_ticks += c1 - c0;
+    counters->drawing_ticks += stage_ticks() - c1;
+  }
+  if (opaque) ++counters->terminated_early;
+  counters->samples += samples;
+  return out;
+}
+
+}  // namespace dasray
