@@ -40,6 +40,18 @@ target_include_directories(dasray PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:dasray_warnings>)
+# Medical formats (issue 5): DICOM via GDCM, NIfTI via niftilib, .inv3 via libarchive + tinyxml2.
+# Debian's GDCMConfig.cmake needs libgdcm-tools installed; its NIFTIConfig.cmake points at a
+# libznz that does not exist, so niftilib is found by hand.
+find_package(GDCM REQUIRED)
+find_package(LibArchive REQUIRED)
+find_package(tinyxml2 CONFIG REQUIRED)
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+target_include_directories(dasray SYSTEM PRIVATE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(dasray PRIVATE gdcmMSFF ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} LibArchive::LibArchive
+  tinyxml2::tinyxml2)
 
 file(GLOB dasray_cli_sources CONFIGURE_DEPENDS apps/dasray/*.cpp)
 add_executable(dasray_cli ${dasray_cli_sources})
