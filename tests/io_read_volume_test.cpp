@@ -78,7 +78,7 @@ TEST(ReadVolume, UnknownExtensionWithoutLayoutIsUnsupported) {
   write_file(dir / "v.xyz", kEightVoxels);
   const Error e = error_from([&] { read_volume(dir / "v.xyz"); });
   EXPECT_EQ(e.kind(), ErrorKind::unsupported);
-  EXPECT_THAT(e.what(), HasSubstr("v.xyz: unknown volume format '.xyz', expected .nrrd, .nhdr, .mhd, .mha"));
+  EXPECT_THAT(e.what(), HasSubstr("v.xyz: unknown volume format '.xyz', expected a DICOM folder or file, .nii, .nii.gz, .hdr, .inv3, .nrrd, .nhdr, .mhd, .mha"));
   EXPECT_THAT(e.what(), HasSubstr("'v.xyz.json' sidecar"));
 }
 

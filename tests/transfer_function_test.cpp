@@ -21,9 +21,9 @@ TEST(TransferFunction, InterpolatesLinearlyAndClampsAtTheEnds) {
 
 TEST(TransferFunction, RejectsUnsortedOrOutOfRangePoints) {
   EXPECT_THROW(TransferFunction({{5, {0, 0, 0, 0}}, {1, {0, 0, 0, 0}}}), Error);
-  EXPECT_THROW(TransferFunction({{0, {0, 0, 0, 1.5f}}}), Error);
-  EXPECT_THROW(TransferFunction({{NAN, {0, 0, 0, 0}}}), Error);
-  EXPECT_THROW(TransferFunction({}), Error);
+  EXPECT_THROW(TransferFunction(std::vector<TfPoint>{{0, {0, 0, 0, 1.5f}}}), Error);
+  EXPECT_THROW(TransferFunction(std::vector<TfPoint>{{NAN, {0, 0, 0, 0}}}), Error);
+  EXPECT_THROW(TransferFunction(std::vector<TfPoint>{}), Error);
 }
 
 TEST(TransferFunction, TableStoresExtinction) {
