@@ -171,3 +171,32 @@ TEST(Render, RejectsBadParameters) {
   p.width = -3;
   EXPECT_THROW(render(v, constant_tf(1, 0.1f), p), Error);
 }
+
+TEST(FixedStep, StepDistanceFunctionCutsOpacityAtK) {
+  // Weight 1 before k, 0 after: only the first k * diagonal mm of the medium count.
+  const Volume v = make_constant({32, 32, 32}, 5.0);
+  RenderParams p = orthographic_params(33);
+  p.step_voxels = 0.05;
+  p.jitter = false;
+  p.distance = {DistanceFunction::step, 0.25, 1.0, 0.0};
+  const RenderResult r = render(v, constant_tf(5.0, 0.02f), p);
+  const double cutoff_voxels = 0.25 * 32 * std::sqrt(3.0);  // k times the box diagonal
+  EXPECT_NEAR(r.image.at(16, 16, 3), 1.0 - std::pow(0.98, cutoff_voxels), 2e-3);
+}
+
+TEST(Render, EnhanceUsesTheFuzzyThresholdAsIsovalue) {
+  // Two materials, 100 and 900: the automatic threshold must fall between them.
+  Volume v = make_constant({24, 24, 24}, 100.0);
+  for (int k = 8; k < 16; ++k)
+    for (int j = 8; j < 16; ++j)
+      for (int i = 8; i < 16; ++i) v.set_value(i, j, k, 900.0);
+  v.update_range();
+  RenderParams p;
+  p.width = p.height = 16;
+  p.mode = RenderMode::das_iso;
+  p.enhance = true;
+  const RenderResult r = render(v, constant_tf(500, 0.5f), p);
+  EXPECT_GT(r.stats.isovalue, 100.0);
+  EXPECT_LT(r.stats.isovalue, 900.0);
+  EXPECT_GT(r.image.at(8, 8, 3), 0.99f);  // the cube is found
+}

@@ -21,6 +21,7 @@ struct RenderOptions {
   std::string mode = "fixed";
   std::string filter = "trilinear";
   std::string step_gradient = "nearest";
+  std::string distance = "none";
   std::string preset;
   std::string tf_file;
   double window = 0, level = 0;
@@ -68,6 +69,7 @@ nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOpti
           {"samples_per_ray", s.samples_per_ray()},
           {"terminated_early", s.terminated_early},
           {"bisection_iterations", s.bisection_iterations},
+          {"isovalue", s.isovalue},
           {"threads", s.threads},
           {"mode", o.mode},
           {"step", o.params.step_voxels},
@@ -92,6 +94,7 @@ int run_render(RenderOptions& o) {
                                              {"das-iso", RenderMode::das_iso}}
                .at(o.mode);
   p.das.step_gradient = o.step_gradient == "trilinear" ? Filter::trilinear : Filter::nearest;
+  p.distance.fn = parse_distance_function(o.distance);
   p.filter = o.filter == "nearest" ? Filter::nearest : Filter::trilinear;
   p.jitter = !o.no_jitter;
   p.early_termination = !o.no_early_termination;
@@ -134,6 +137,16 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0.0, 64.0));
   cmd->add_flag("--shade-from-table", o->params.das.shade_from_table,
                 "DAS: shade with the precomputed gradient table (faster, differs from the reference)");
+  cmd->add_flag("--enhance", o->params.enhance,
+                "Fuzzy-enhance the volume first (Pal-King + INT); its automatic threshold becomes the default --iso");
+  cmd->add_option("--fuzzy-iterations", o->params.fuzzy.iterations, "How many times INT is applied")
+      ->check(CLI::Range(0, 16));
+  cmd->add_option("--distance", o->distance, "Depth weighting (eq. 15-19): none, step, f1, f2, f3, f4")
+      ->check(CLI::IsMember({"none", "step", "f1", "f2", "f3", "f4"}));
+  cmd->add_option("--distance-k", o->params.distance.k, "Step function edge k (fraction of the volume diagonal)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--distance-high", o->params.distance.high, "Weight at the entry / before k")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--distance-low", o->params.distance.low, "Weight at the far end / after k")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--epsilon", o->params.das.epsilon, "DAS bisection tolerance (voxels)")->check(CLI::PositiveNumber);
   cmd->add_option("--max-iterations", o->params.das.max_iterations, "DAS bisection iteration cap")
       ->check(CLI::Range(0, 64));

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "dasray/camera.h"
+#include "dasray/distance_function.h"
+#include "dasray/fuzzy.h"
 #include "dasray/image.h"
 #include "dasray/sampling.h"
 #include "dasray/transfer_function.h"
@@ -54,6 +56,12 @@ struct RenderParams {
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
   DasParams das;
+  // §3.1 preprocessing: fuzzy-enhance a copy of the volume first (timed as preprocessing).
+  // Its automatic threshold then becomes the isovalue when `isovalue` is NaN.
+  bool enhance = false;
+  FuzzyParams fuzzy;
+  // Eq. 15–19: a weight on each sample's opacity by its depth past the volume entry point.
+  DistanceParams distance;
   int threads = 0;  // 0: all cores
 };
 
@@ -70,6 +78,7 @@ struct RenderStats {
   std::int64_t terminated_early = 0; // rays stopped by the opacity threshold
   std::int64_t bisection_iterations = 0;  // field evaluations spent refining isosurface hits
   int threads = 0;
+  double isovalue = 0;  // the T the iso and DAS modes used
   StageTimes times;
   double samples_per_ray() const { return rays ? double(samples) / double(rays) : 0.0; }
 };

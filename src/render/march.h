@@ -46,7 +46,7 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
   const TfTable& table = *ctx.table;
-  float lengths[kChunk];
+  float lengths[kChunk], weights[kChunk];
   std::uint32_t entries[kChunk];
   Vec3f points[kChunk];
   float tau = 0;
@@ -58,10 +58,12 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     while (m < chunk) {
       const float seg_start = t0 + static_cast<float>(k0 + m) * dt;
       const float seg_len = std::fmin(dt, t1 - seg_start);
-      points[m] = ray.at(seg_start + offset * seg_len);
+      const float t = seg_start + offset * seg_len;
+      points[m] = ray.at(t);
       entries[m] = table.index(field.value(points[m]));
       lengths[m] = seg_len;
-      tau += table.entries[entries[m]].a * seg_len;
+      weights[m] = depth_weight(ctx, t, t0);
+      tau += optical_depth_mm(ctx, table.entries[entries[m]].a, seg_len, weights[m]);
       ++m;
       if (tau >= ctx.termination_depth_mm) {
         opaque = true;
@@ -73,8 +75,9 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     for (int i = 0; i < m; ++i) {
       const Rgba& entry = table.entries[entries[i]];
       if (entry.a <= 0.0f) continue;
-      const float alpha = lengths[i] == dt ? ctx.nominal_alpha[entries[i]]
-                                           : 1.0f - std::exp(-entry.a * lengths[i] / ctx.voxel_mm);
+      const float alpha = (lengths[i] == dt ? ctx.nominal_alpha[entries[i]]
+                                            : 1.0f - std::exp(-entry.a * lengths[i] / ctx.voxel_mm)) *
+                          weights[i];
       composite_over(&out.color, shade(ctx, entry, field.gradient(points[i]), view), alpha);
     }
     counters->sampling_ticks += c1 - c0;

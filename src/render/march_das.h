@@ -21,6 +21,7 @@ namespace dasray {
 struct DasPiece {
   Vec3f point;          // where it is shaded
   float length;         // mm
+  float weight;         // depth weight (eq. 15–19)
   std::uint32_t entry;  // its TF table entry
 };
 
@@ -49,10 +50,11 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     // Sampling: choose positions (eq. 8–9), reconstruct values, refine crossings (Alg. 1).
     const std::uint64_t c0 = stage_ticks();
     int m = 0;
-    auto add_piece = [&](Vec3f point, float length, float value) {
+    auto add_piece = [&](float t_piece, float length, float value) {
       const std::uint32_t e = table.index(value);
-      pieces[m++] = {point, length, e};
-      tau += table.entries[e].a * length;
+      const float w = depth_weight(ctx, t_piece, t0);
+      pieces[m++] = {ray.at(t_piece), length, w, e};
+      tau += optical_depth_mm(ctx, table.entries[e].a, length, w);
       if (tau >= ctx.termination_depth_mm) opaque = done = true;
     };
     while (m < kChunk && t < t1 && !done) {
@@ -74,10 +76,10 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
         }
         // The crossing splits the segment: the near part keeps the near value, the far part
         // starts exactly on the isosurface and is shaded there.
-        add_piece(p, c.t - t, v);
-        if (!done) add_piece(ray.at(c.t), tn - c.t, vn);
+        add_piece(t, c.t - t, v);
+        if (!done) add_piece(c.t, tn - c.t, vn);
       } else if (!first_hit_only) {
-        add_piece(p, tn - t, v);
+        add_piece(t, tn - t, v);
       }
       t = tn;
       v = vn;
@@ -87,7 +89,8 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     for (int i = 0; i < m; ++i) {
       const Rgba& entry = table.entries[pieces[i].entry];
       if (entry.a <= 0.0f || pieces[i].length <= 0.0f) continue;
-      const float alpha = 1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm);
+      const float alpha =
+          (1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm)) * pieces[i].weight;
       composite_over(&out.color, shade(ctx, entry, shading_gradient(pieces[i].point), view), alpha);
     }
     if (first_hit_only && !std::isinf(out.depth_mm)) {

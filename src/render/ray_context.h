@@ -32,10 +32,28 @@ struct RayContext {
   float das_d1_mm = 0, das_d2_mm = 0, das_material_mm = 0, das_epsilon_mm = 0;
   int das_max_iterations = 10;
   bool das_shade_from_table = false;
+  // Eq. 15–19 depth weighting; s = (t - t_enter) / diagonal_mm.
+  DistanceParams distance;
+  bool distance_weighted = false;
+  float inv_diagonal_mm = 0;
   float mip_lo = 0, mip_scale = 1;  // intensity = (v - lo) * scale
   // gradient_world = world_from_index_gradient * gradient_index (direction / spacing).
   Mat3 world_from_index_gradient;
 };
+
+// The opacity weight of a sample at depth t_mm past the entry t0_mm (1 without weighting).
+inline float depth_weight(const RayContext& ctx, float t_mm, float t0_mm) {
+  return ctx.distance_weighted ? distance_weight(ctx.distance, (t_mm - t0_mm) * ctx.inv_diagonal_mm) : 1.0f;
+}
+
+// Optical depth (mm) a piece of `length_mm` with extinction `sigma` (per voxel) adds; with a
+// depth weight w < 1 its opacity is w * (1 - exp(-sigma l)), so the depth is -ln(1 - that).
+// Early termination compares the running sum with ctx.termination_depth_mm.
+inline float optical_depth_mm(const RayContext& ctx, float sigma, float length_mm, float weight) {
+  if (weight == 1.0f) return sigma * length_mm;
+  const float alpha = weight * (1.0f - std::exp(-sigma * length_mm / ctx.voxel_mm));
+  return alpha < 1.0f ? -std::log1p(-alpha) * ctx.voxel_mm : INFINITY;
+}
 
 // Per-thread counters, summed after the render.
 struct RayCounters {

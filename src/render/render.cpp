@@ -38,6 +38,7 @@ void validate(const RenderParams& p) {
   if (p.threads < 0 || p.threads > 1024) bad("threads " + std::to_string(p.threads) + ": expected 0..1024");
   if (p.iso_refine_iterations < 0 || p.iso_refine_iterations > 64)
     bad("iso refinement iterations: expected 0..64");
+  validate_distance_params(p.distance);
   const DasParams& d = p.das;
   if (!(d.d1 > 0 && d.d2 >= d.d1 && d.d2 <= 64))
     bad("DAS steps D1 " + std::to_string(d.d1) + ", D2 " + std::to_string(d.d2) + ": expected 0 < D1 <= D2 <= 64 voxels");
@@ -48,7 +49,7 @@ void validate(const RenderParams& p) {
 
 // The preprocessing stage of the baseline: classification table and ray-space constants.
 RayContext make_context(const Volume& geometry, const TransferFunction& tf, const RenderParams& p,
-                        const TfTable& table) {
+                        const TfTable& table, double isovalue) {
   RayContext ctx;
   ctx.table = &table;
   ctx.voxel_mm = static_cast<float>(voxel_length_mm(geometry));
@@ -60,7 +61,7 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
                                  ? static_cast<float>(-std::log(1.0 - p.termination_opacity)) * ctx.voxel_mm
                                  : INFINITY;
   ctx.shading = p.shading;
-  const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
+  const double iso = std::isnan(isovalue) ? tf.first_opaque_value() : isovalue;
   ctx.isovalue = static_cast<float>(iso);
   const Rgba c = tf.evaluate(iso);
   ctx.iso_color = {c.r, c.g, c.b, 1.0f};
@@ -71,6 +72,9 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.das_epsilon_mm = p.das.epsilon * ctx.voxel_mm;
   ctx.das_max_iterations = p.das.max_iterations;
   ctx.das_shade_from_table = p.das.shade_from_table;
+  ctx.distance = p.distance;
+  ctx.distance_weighted = p.distance.fn != DistanceFunction::none;
+  ctx.inv_diagonal_mm = static_cast<float>(1.0 / (2.0 * world_radius(geometry)));
   ctx.mip_lo = static_cast<float>(tf.value_lo());
   ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
   // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
@@ -162,6 +166,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   RenderStats& stats = result.stats;
   stats.pixels = std::int64_t(p.width) * p.height;
   stats.threads = threads;
+  stats.isovalue = ctx.isovalue;
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
   for (const RayCounters& c : per_thread) {
     stats.rays += c.rays;
@@ -194,20 +199,31 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
-  // Preprocessing: the classification table and, for DAS, the gradient table (eq. 10).
-  const TfTable table = TfTable::build(tf, volume.value_min(), volume.value_max());
-  const RayContext ctx = make_context(volume, tf, params, table);
+  // Preprocessing: fuzzy enhancement (§3.1), the classification table and, for DAS, the
+  // gradient table (eq. 10). An enhanced copy gets its own gradient table.
+  double isovalue = params.isovalue;
+  Volume enhanced;
+  const Volume* source = &volume;
+  if (params.enhance) {
+    enhanced = volume;
+    const FuzzyResult fuzzy = fuzzy_enhance(enhanced, params.fuzzy);
+    if (std::isnan(isovalue)) isovalue = fuzzy.threshold;
+    source = &enhanced;
+    gradients = nullptr;
+  }
+  const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
+  const RayContext ctx = make_context(*source, tf, params, table, isovalue);
   GradientTable built;
   if (is_das(params.mode) && gradients == nullptr) {
-    built = GradientTable(volume);
+    built = GradientTable(*source);
     gradients = &built;
   }
   const double preprocess_ms = ms_since(start);
-  return visit_scalar(volume.type(), [&](auto tag) {
+  return visit_scalar(source->type(), [&](auto tag) {
     using T = decltype(tag);
     return params.filter == Filter::nearest
-               ? render_voxels<T, Filter::nearest>(volume, ctx, params, gradients, start, preprocess_ms)
-               : render_voxels<T, Filter::trilinear>(volume, ctx, params, gradients, start, preprocess_ms);
+               ? render_voxels<T, Filter::nearest>(*source, ctx, params, gradients, start, preprocess_ms)
+               : render_voxels<T, Filter::trilinear>(*source, ctx, params, gradients, start, preprocess_ms);
   });
 }
 
@@ -218,7 +234,7 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
   if (is_das(params.mode))
     throw Error(ErrorKind::unsupported, "the analytic reference renders fixed, mip and iso modes only");
   const TfTable table = TfTable::build(tf, tf.value_lo(), tf.value_hi());
-  const RayContext ctx = make_context(geometry, tf, params, table);
+  const RayContext ctx = make_context(geometry, tf, params, table, params.isovalue);
   const Dims d = geometry.dims();
   const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm(),
                                {float(d.x - 1), float(d.y - 1), float(d.z - 1)}};
