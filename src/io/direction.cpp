@@ -17,7 +17,7 @@ GridAxes grid_axes_from_columns(const std::filesystem::path& file, std::string_v
     const double len = length(columns[axis]);
     if (!std::isfinite(len) || len <= 0)
       fail(ErrorKind::format, file,
-           "'" + std::string(field) + "' vector for axis " + "xyz"[axis] + " has length " + std::to_string(len) +
+           io::quoted(field) + " vector for axis " + "xyz"[axis] + " has length " + std::to_string(len) +
                ", expected a finite non-zero vector");
     units[axis] = columns[axis] / len;
     axes.spacing_mm[axis] = len;
@@ -26,7 +26,7 @@ GridAxes grid_axes_from_columns(const std::filesystem::path& file, std::string_v
     for (int b = a + 1; b < 3; ++b) {
       if (std::abs(dot(units[a], units[b])) > kOrthogonalityTolerance)
         fail(ErrorKind::unsupported, file,
-             "'" + std::string(field) + "' axes " + "xyz"[a] + " and " + "xyz"[b] +
+             io::quoted(field) + " axes " + "xyz"[a] + " and " + "xyz"[b] +
                  " are not orthogonal, expected an orthogonal grid (sheared grids are unsupported)");
     }
   }

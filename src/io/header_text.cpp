@@ -45,7 +45,7 @@ NamePattern parse_name_pattern(const std::filesystem::path& file, std::string_vi
       width = width * 10 + (pattern[j++] - '0');
     if (seen || j >= pattern.size() || (pattern[j] != 'd' && pattern[j] != 'i' && pattern[j] != 'u') || width > 20)
       fail(ErrorKind::format, file,
-           "'" + std::string(field) + "' pattern " + quoted(pattern) +
+           io::quoted(field) + " pattern " + quoted(pattern) +
                " is not supported, expected one integer conversion such as %d or %03d");
     result.width = width;
     result.zero_pad = zero_pad;
@@ -53,7 +53,7 @@ NamePattern parse_name_pattern(const std::filesystem::path& file, std::string_vi
     i = j;
   }
   if (!seen)
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' pattern " + quoted(pattern) + " has no %d conversion");
+    fail(ErrorKind::format, file, io::quoted(field) + " pattern " + quoted(pattern) + " has no %d conversion");
   return result;
 }
 
@@ -88,7 +88,7 @@ int parse_subdim(const std::filesystem::path& file, std::string_view field, std:
   const std::int64_t subdim = parse_int(file, field, text);
   if (subdim < 1 || subdim > 3)
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' sub-dimension " + std::to_string(subdim) + ", expected 1, 2 or 3");
+         io::quoted(field) + " sub-dimension " + std::to_string(subdim) + ", expected 1, 2 or 3");
   return static_cast<int>(subdim);
 }
 
@@ -101,7 +101,7 @@ std::vector<std::filesystem::path> expand_series(const std::filesystem::path& fi
   const std::int64_t step = parse_int(file, field, words[3]);
   if (step == 0 || (step > 0 && max < min) || (step < 0 && max > min))
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' range " + std::to_string(min) + " " + std::to_string(max) + " step " +
+         io::quoted(field) + " range " + std::to_string(min) + " " + std::to_string(max) + " step " +
              std::to_string(step) + " is empty, expected MIN MAX STEP with STEP moving from MIN towards MAX");
   // Unsigned arithmetic: well defined for any MIN/MAX, and every index lies between them.
   const std::uint64_t span = step > 0 ? static_cast<std::uint64_t>(max) - static_cast<std::uint64_t>(min)
@@ -110,7 +110,7 @@ std::vector<std::filesystem::path> expand_series(const std::filesystem::path& fi
   const std::uint64_t steps = span / stride;
   if (steps >= static_cast<std::uint64_t>(kMaxSeriesFiles))
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' names more than " + std::to_string(kMaxSeriesFiles) + " files, expected fewer");
+         io::quoted(field) + " names more than " + std::to_string(kMaxSeriesFiles) + " files, expected fewer");
   std::vector<std::filesystem::path> files;
   files.reserve(static_cast<std::size_t>(steps + 1));
   for (std::uint64_t n = 0; n <= steps; ++n) {
@@ -168,9 +168,9 @@ std::int64_t parse_int(const std::filesystem::path& file, std::string_view field
   std::int64_t value = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec == std::errc::result_out_of_range)
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + quoted(trim(text)) + " overflows a 64-bit integer");
+    fail(ErrorKind::format, file, io::quoted(field) + " value " + quoted(trim(text)) + " overflows a 64-bit integer");
   if (ec != std::errc{} || end != digits.data() + digits.size() || digits.empty())
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + quoted(trim(text)) + " is not an integer");
+    fail(ErrorKind::format, file, io::quoted(field) + " value " + quoted(trim(text)) + " is not an integer");
   return value;
 }
 
@@ -182,7 +182,7 @@ double parse_double(const std::filesystem::path& file, std::string_view field, s
   // Out of range only happens for denormal-sized values such as 1e-320; zero is what they mean.
   if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size() && std::abs(value) < 1) return 0.0;
   if (ec != std::errc{} || end != digits.data() + digits.size() || digits.empty() || !std::isfinite(value))
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + quoted(trim(text)) + " is not a finite number");
+    fail(ErrorKind::format, file, io::quoted(field) + " value " + quoted(trim(text)) + " is not a finite number");
   return value;
 }
 
@@ -191,7 +191,7 @@ std::vector<double> parse_doubles(const std::filesystem::path& file, std::string
   const std::vector<std::string> words = split_words(text);
   if (words.size() != count)
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' has " + std::to_string(words.size()) + " values, expected " + std::to_string(count));
+         io::quoted(field) + " has " + std::to_string(words.size()) + " values, expected " + std::to_string(count));
   std::vector<double> values;
   for (const std::string& word : words) values.push_back(parse_double(file, field, word));
   return values;
@@ -200,13 +200,13 @@ std::vector<double> parse_doubles(const std::filesystem::path& file, std::string
 Dims parse_dims(const std::filesystem::path& file, std::string_view field, std::string_view text) {
   const std::vector<std::string> words = split_words(text);
   if (words.size() != 3)
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' has " + std::to_string(words.size()) + " values, expected 3");
+    fail(ErrorKind::format, file, io::quoted(field) + " has " + std::to_string(words.size()) + " values, expected 3");
   std::int64_t d[3];
   for (int axis = 0; axis < 3; ++axis) {
     d[axis] = parse_int(file, field, words[static_cast<std::size_t>(axis)]);
     if (d[axis] <= 0)
       fail(ErrorKind::format, file,
-           "'" + std::string(field) + "' value " + std::to_string(d[axis]) + " on axis " + "xyz"[axis] +
+           io::quoted(field) + " value " + std::to_string(d[axis]) + " on axis " + "xyz"[axis] +
                ", expected a positive integer");
   }
   return {d[0], d[1], d[2]};
@@ -217,7 +217,7 @@ ScalarType parse_type_field(const std::filesystem::path& file, std::string_view 
     return parse_scalar_type(trim(text));
   } catch (const Error&) {
     fail(ErrorKind::unsupported, file,
-         "'" + std::string(field) + "' is " + quoted(trim(text)) + ", expected uint8, uint16, int16 or float32");
+         io::quoted(field) + " is " + quoted(trim(text)) + ", expected uint8, uint16, int16 or float32");
   }
 }
 
@@ -226,7 +226,7 @@ void check_spacing(const std::filesystem::path& file, std::string_view field, Ve
     const double s = spacing_mm[axis];
     if (!std::isfinite(s) || s <= 0)
       fail(ErrorKind::format, file,
-           "'" + std::string(field) + "' value " + std::to_string(s) + " on axis " + "xyz"[axis] +
+           io::quoted(field) + " value " + std::to_string(s) + " on axis " + "xyz"[axis] +
                ", expected a finite positive number");
   }
 }
@@ -262,10 +262,10 @@ DataFileList parse_data_file_list(const std::filesystem::path& file, std::string
                                   const std::filesystem::path& folder) {
   DataFileList list;
   const std::vector<std::string> words = split_words(value);
-  if (words.empty()) fail(ErrorKind::format, file, "'" + std::string(field) + "' is empty, expected a file name");
+  if (words.empty()) fail(ErrorKind::format, file, io::quoted(field) + " is empty, expected a file name");
   if (words[0] == "LIST") {
     if (words.size() > 2)
-      fail(ErrorKind::format, file, "'" + std::string(field) + "' is " + quoted(value) + ", expected 'LIST [subdim]'");
+      fail(ErrorKind::format, file, io::quoted(field) + " is " + quoted(value) + ", expected 'LIST [subdim]'");
     list.is_list = true;
     if (words.size() == 2) list.subdim = parse_subdim(file, field, words[1]);
     return list;
@@ -280,7 +280,7 @@ DataFileList parse_data_file_list(const std::filesystem::path& file, std::string
   }
   if (words[0].find('%') != std::string::npos && words.size() > 1)
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' is " + quoted(value) + ", expected 'FORMAT MIN MAX STEP [subdim]'");
+         io::quoted(field) + " is " + quoted(value) + ", expected 'FORMAT MIN MAX STEP [subdim]'");
   list.files.push_back(resolve_data_path(folder, trim(value)));
   list.subdim = 3;  // one file holds the whole volume
   return list;
@@ -291,12 +291,12 @@ std::int64_t expected_file_count(const std::filesystem::path& file, std::string_
   const int s = subdim.value_or(2);
   if (s < 1 || s > 3)
     fail(ErrorKind::format, file,
-         "'" + std::string(field) + "' sub-dimension " + std::to_string(s) + ", expected 1, 2 or 3");
+         io::quoted(field) + " sub-dimension " + std::to_string(s) + ", expected 1, 2 or 3");
   if (s == 3) return 1;
   if (s == 2) return dims.z;
   std::int64_t rows = 0;
   if (__builtin_mul_overflow(dims.y, dims.z, &rows))
-    fail(ErrorKind::format, file, "'" + std::string(field) + "' file count overflows");
+    fail(ErrorKind::format, file, io::quoted(field) + " file count overflows");
   return rows;
 }
 

@@ -73,7 +73,7 @@ bool parse_bool(const std::filesystem::path& path, const char* key, const std::s
   const std::string lower = io::to_lower(value);
   if (lower == "true" || lower == "1") return true;
   if (lower == "false" || lower == "0") return false;
-  fail(ErrorKind::format, path, "'" + std::string(key) + "' is " + io::quoted(value) + ", expected True or False");
+  fail(ErrorKind::format, path, io::quoted(key) + " is " + io::quoted(value) + ", expected True or False");
 }
 
 ScalarType parse_element_type(const std::filesystem::path& path, const std::string& value) {

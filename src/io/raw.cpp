@@ -13,20 +13,20 @@ using nlohmann::json;
 
 std::int64_t json_int(const std::filesystem::path& file, std::string_view field, const json& value) {
   if (value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    io::fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + value.dump() + " overflows a 64-bit integer");
+    io::fail(ErrorKind::format, file, io::quoted(field) + " value " + value.dump() + " overflows a 64-bit integer");
   if (!value.is_number_integer())
-    io::fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + io::quoted(value.dump()) + " is not an integer");
+    io::fail(ErrorKind::format, file, io::quoted(field) + " value " + io::quoted(value.dump()) + " is not an integer");
   return value.get<std::int64_t>();
 }
 
 Vec3 json_vec3(const std::filesystem::path& file, std::string_view field, const json& value) {
   if (!value.is_array() || value.size() != 3)
-    io::fail(ErrorKind::format, file, "'" + std::string(field) + "' is " + io::quoted(value.dump()) + ", expected 3 numbers");
+    io::fail(ErrorKind::format, file, io::quoted(field) + " is " + io::quoted(value.dump()) + ", expected 3 numbers");
   Vec3 v;
   for (int axis = 0; axis < 3; ++axis) {
     const json& item = value[static_cast<std::size_t>(axis)];
     if (!item.is_number())
-      io::fail(ErrorKind::format, file, "'" + std::string(field) + "' value " + io::quoted(item.dump()) + " is not a number");
+      io::fail(ErrorKind::format, file, io::quoted(field) + " value " + io::quoted(item.dump()) + " is not a number");
     v[axis] = item.get<double>();
   }
   return v;
