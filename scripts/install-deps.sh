@@ -15,9 +15,15 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+export DEBIAN_FRONTEND=noninteractive
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq || true
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# Optional: a real head CT in Hounsfield units (Cranium.inv3) for the default run and its
+# tests. Without it the default run falls back to the phantom and the tests skip.
+if ! dpkg-query -W -f='${Status}' invesalius-examples 2>/dev/null | grep -q "install ok installed"; then
+  apt-get install -y -qq --no-install-recommends invesalius-examples ||
+    echo "note: invesalius-examples could not be installed; the real-CT default render will be skipped"
 fi
