@@ -532,8 +532,8 @@ struct HandNifti {
   }
   template <class T>
   void set(const std::vector<T>& values) {
-    data.resize(values.size() * sizeof(T));
-    std::memcpy(data.data(), values.data(), data.size());
+    const char* bytes = reinterpret_cast<const char*>(values.data());
+    data.assign(bytes, bytes + values.size() * sizeof(T));
   }
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <atomic>
 #include <cstdio>
 #include <sys/wait.h>
@@ -11,7 +12,10 @@
 namespace dasray::test {
 
 std::filesystem::path shared_data_dir() {
-  const std::filesystem::path dir = DASRAY_SHARED_DATA;
+  // The environment wins, so a clone anywhere can point at the scans; else ../shared/data
+  // beside the source tree (fixed at configure time).
+  const char* from_env = std::getenv("DASRAY_SHARED_DATA");
+  const std::filesystem::path dir = from_env && *from_env ? from_env : DASRAY_SHARED_DATA;
   std::error_code ec;
   return std::filesystem::is_directory(dir / "ct_head_invesalius_0051", ec) ? dir : std::filesystem::path{};
 }
