@@ -23,7 +23,10 @@ find_package(CLI11 CONFIG REQUIRED)
 
 # Warnings and sanitizers travel through an INTERFACE target, not global flags.
 add_library(dasray_warnings INTERFACE)
+# GCC 12 reports a false -Wrestrict on `"literal" + std::string&&` (GCC PR 105651), which
+# error messages use everywhere; it is fixed in GCC 13.
 target_compile_options(dasray_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   $<$<BOOL:${DASRAY_WERROR}>:-Werror>)
 if(DASRAY_SANITIZE)
   target_compile_options(dasray_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -64,4 +67,7 @@ if(DASRAY_BUILD_TESTS)
 endif()
 if(DASRAY_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DASRAY_FUZZ)
+  add_subdirectory(fuzz)
 endif()
