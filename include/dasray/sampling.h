@@ -34,19 +34,20 @@ struct GridView {
 
 namespace detail {
 inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
-// Splits a clamped coordinate into the lower cell index and the fraction within the cell.
-inline void split(float x, int n, int* i0, int* i1, float* frac) {
+// Splits a coordinate, clamped to [0, n-1], into the lower cell index, the offset (0 or 1)
+// to the upper corner, and the fraction within the cell.
+[[gnu::always_inline]] inline void split(float x, int n, int* i0, int* step, float* frac) {
   x = clampf(x, 0.0f, static_cast<float>(n - 1));
   int i = static_cast<int>(x);
   if (i > n - 2) i = n > 1 ? n - 2 : 0;
   *i0 = i;
-  *i1 = n > 1 ? i + 1 : 0;
+  *step = n > 1 ? 1 : 0;
   *frac = x - static_cast<float>(i);
 }
 }  // namespace detail
 
 template <class T>
-float sample_nearest(const GridView<T>& g, Vec3f p) {
+[[gnu::always_inline]] inline float sample_nearest(const GridView<T>& g, Vec3f p) {
   // +0.5 then truncate: round half up, clamped (positions are >= -0.5 inside the box).
   const int i = static_cast<int>(detail::clampf(p.x, 0.0f, float(g.nx - 1)) + 0.5f);
   const int j = static_cast<int>(detail::clampf(p.y, 0.0f, float(g.ny - 1)) + 0.5f);
@@ -54,25 +55,29 @@ float sample_nearest(const GridView<T>& g, Vec3f p) {
   return g.at(i, j, k);
 }
 
-// The paper's eq. 11: weights (1-u)(1-v)(1-w) ... u v w over the eight corners of the cell.
+// The paper's eq. 11: weights (1-u)(1-v)(1-w) ... u v w over the eight corners of the cell,
+// evaluated as seven lerps from one base pointer.
 template <class T>
-float sample_trilinear(const GridView<T>& g, Vec3f p) {
-  int i0, i1, j0, j1, k0, k1;
+[[gnu::always_inline]] inline float sample_trilinear(const GridView<T>& g, Vec3f p) {
+  int i, j, k, si, sj, sk;
   float u, v, w;
-  detail::split(p.x, g.nx, &i0, &i1, &u);
-  detail::split(p.y, g.ny, &j0, &j1, &v);
-  detail::split(p.z, g.nz, &k0, &k1, &w);
-  const float c00 = g.at(i0, j0, k0) + (g.at(i1, j0, k0) - g.at(i0, j0, k0)) * u;
-  const float c10 = g.at(i0, j1, k0) + (g.at(i1, j1, k0) - g.at(i0, j1, k0)) * u;
-  const float c01 = g.at(i0, j0, k1) + (g.at(i1, j0, k1) - g.at(i0, j0, k1)) * u;
-  const float c11 = g.at(i0, j1, k1) + (g.at(i1, j1, k1) - g.at(i0, j1, k1)) * u;
+  detail::split(p.x, g.nx, &i, &si, &u);
+  detail::split(p.y, g.ny, &j, &sj, &v);
+  detail::split(p.z, g.nz, &k, &sk, &w);
+  const T* c = g.voxels + i + g.stride_y * j + g.stride_z * k;
+  const std::int64_t ox = si, oy = g.stride_y * sj, oz = g.stride_z * sk;
+  const auto at = [c](std::int64_t offset) { return static_cast<float>(c[offset]); };
+  const float c00 = at(0) + (at(ox) - at(0)) * u;
+  const float c10 = at(oy) + (at(ox + oy) - at(oy)) * u;
+  const float c01 = at(oz) + (at(ox + oz) - at(oz)) * u;
+  const float c11 = at(oy + oz) + (at(ox + oy + oz) - at(oy + oz)) * u;
   const float c0 = c00 + (c10 - c00) * v;
   const float c1 = c01 + (c11 - c01) * v;
   return c0 + (c1 - c0) * w;
 }
 
 template <class T, Filter F>
-float sample(const GridView<T>& g, Vec3f p) {
+[[gnu::always_inline]] inline float sample(const GridView<T>& g, Vec3f p) {
   if constexpr (F == Filter::nearest) return sample_nearest(g, p);
   else return sample_trilinear(g, p);
 }

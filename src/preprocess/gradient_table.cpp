@@ -57,11 +57,12 @@ GradientTable::GradientTable(const Volume& volume)
 }
 
 Vec3f GradientTable::trilinear(Vec3f p) const {
-  int i0, i1, j0, j1, k0, k1;
+  int i0, si, j0, sj, k0, sk;
   float u, v, w;
-  detail::split(p.x, nx_, &i0, &i1, &u);
-  detail::split(p.y, ny_, &j0, &j1, &v);
-  detail::split(p.z, nz_, &k0, &k1, &w);
+  detail::split(p.x, nx_, &i0, &si, &u);
+  detail::split(p.y, ny_, &j0, &sj, &v);
+  detail::split(p.z, nz_, &k0, &sk, &w);
+  const int i1 = i0 + si, j1 = j0 + sj, k1 = k0 + sk;
   auto lerp = [](Vec3f a, Vec3f b, float t) {
     return Vec3f{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t};
   };

@@ -57,7 +57,7 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     int m = 0;
     while (m < chunk) {
       const float seg_start = t0 + static_cast<float>(k0 + m) * dt;
-      const float seg_len = std::fmin(dt, t1 - seg_start);
+      const float seg_len = min_of(dt, t1 - seg_start);
       const float t = seg_start + offset * seg_len;
       points[m] = ray.at(t);
       entries[m] = table.index(field.value(points[m]));
@@ -97,7 +97,7 @@ PixelOut march_mip(const Field& field, const RayContext& ctx, const IndexRay& ra
   const std::uint64_t c0 = stage_ticks();
   for (std::int64_t k = 0; k < n; ++k) {
     const float seg_start = t0 + static_cast<float>(k) * dt;
-    const float v = field.value(ray.at(seg_start + offset * std::fmin(dt, t1 - seg_start)));
+    const float v = field.value(ray.at(seg_start + offset * min_of(dt, t1 - seg_start)));
     v_max = v > v_max ? v : v_max;
   }
   const std::uint64_t c1 = stage_ticks();
@@ -138,7 +138,7 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
   float t_hit = NAN;
   // Sample positions t0 + (k + offset) dt, and t1 last, so a crossing near the exit is seen.
   for (std::int64_t k = 0; t_prev < t1; ++k) {
-    const float t = std::fmin(t0 + (static_cast<float>(k) + offset) * dt, t1);
+    const float t = min_of(t0 + (static_cast<float>(k) + offset) * dt, t1);
     if (t <= t_prev) continue;
     const float f = field.value(ray.at(t)) - ctx.isovalue;
     ++samples;

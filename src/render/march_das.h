@@ -40,7 +40,7 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
   const Vec3f dir{ray.direction.x * ctx.voxel_mm, ray.direction.y * ctx.voxel_mm, ray.direction.z * ctx.voxel_mm};
   auto shading_gradient = [&](Vec3f p) { return ctx.das_shade_from_table ? gradients.trilinear(p) : field.gradient(p); };
 
-  float t = std::fmin(t0 + offset * ctx.das_d1_mm, t1);
+  float t = min_of(t0 + offset * ctx.das_d1_mm, t1);
   float v = field.value(ray.at(t));
   std::int64_t samples = 1;
   float tau = 0;
@@ -62,8 +62,8 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       const Vec3f g = StepGradient == Filter::nearest ? gradients.nearest(p) : gradients.trilinear(p);
       const float derivative = g.x * dir.x + g.y * dir.y + g.z * dir.z;
       float step = das_step(T, v, derivative, d1, d2) * ctx.voxel_mm;
-      if (table.lookup(v).a > 0.0f) step = std::fmin(step, ctx.das_material_mm);
-      const float tn = std::fmin(t + step, t1);
+      if (table.lookup(v).a > 0.0f) step = min_of(step, ctx.das_material_mm);
+      const float tn = min_of(t + step, t1);
       const float vn = field.value(ray.at(tn));
       ++samples;
       if ((v < T) != (vn < T)) {

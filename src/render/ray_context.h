@@ -61,6 +61,9 @@ struct RayCounters {
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
 };
 
+// std::fmin is an out-of-line libm call without -ffast-math; the loops only need this.
+inline float min_of(float a, float b) { return a < b ? a : b; }
+
 // A stable per-pixel offset in [0, 1): the same for any thread count or tile order.
 inline float pixel_jitter(int px, int py) {
   std::uint32_t h = static_cast<std::uint32_t>(px) * 0x8da6b343u ^ static_cast<std::uint32_t>(py) * 0xd8163841u;
