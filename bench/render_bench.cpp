@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "dasray/gradient_table.h"
 #include "dasray/phantom.h"
 #include "dasray/render.h"
 
@@ -33,7 +34,20 @@ static void BM_Sample(benchmark::State& state) {
 BENCHMARK(BM_Sample<Filter::nearest>);
 BENCHMARK(BM_Sample<Filter::trilinear>);
 
-// Args: phantom size, step x 100, mode (0 fixed, 1 mip, 2 iso), threads.
+// The preprocessing DAS adds: eq. 10 over every voxel into the int16x3 table.
+static void BM_GradientTable(benchmark::State& state) {
+  const Volume& v = phantom(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    GradientTable table(v);
+    benchmark::DoNotOptimize(table.bytes());
+  }
+  state.SetItemsProcessed(state.iterations() * v.dims().voxel_count());
+  state.SetBytesProcessed(state.iterations() * v.dims().voxel_count() * 6);
+}
+BENCHMARK(BM_GradientTable)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Args: phantom size, step x 100, mode (0 fixed, 1 mip, 2 iso, 3 das, 4 das-iso), threads.
+// DAS renders reuse one gradient table, as an interactive viewer would.
 static void BM_Render(benchmark::State& state) {
   const Volume& v = phantom(static_cast<int>(state.range(0)));
   const TransferFunction tf = make_preset("ct-bone", v);
@@ -44,9 +58,11 @@ static void BM_Render(benchmark::State& state) {
   p.threads = static_cast<int>(state.range(3));
   p.camera.azimuth_deg = 30;
   p.camera.elevation_deg = 20;
+  p.isovalue = 150;
+  const GradientTable gradients = p.mode >= RenderMode::das ? GradientTable(v) : GradientTable();
   std::int64_t samples = 0, rays = 0;
   for (auto _ : state) {
-    const RenderResult r = render(v, tf, p);
+    const RenderResult r = render(v, tf, p, p.mode >= RenderMode::das ? &gradients : nullptr);
     samples += r.stats.samples;
     rays += r.stats.rays;
   }
@@ -61,5 +77,8 @@ BENCHMARK(BM_Render)
     ->Args({256, 50, 0, 2})
     ->Args({256, 50, 1, 2})
     ->Args({256, 50, 2, 2})
+    ->Args({256, 50, 3, 1})
+    ->Args({256, 50, 3, 2})
+    ->Args({256, 50, 4, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -10,8 +10,12 @@
 
 namespace dasray {
 
+// Building with -DDASRAY_NO_STAGE_TIMING turns the counter off, to measure what the stage
+// timing itself costs (docs/ALGORITHM.md).
 inline std::uint64_t stage_ticks() {
-#if defined(__x86_64__) || defined(__i386__)
+#if defined(DASRAY_NO_STAGE_TIMING)
+  return 0;
+#elif defined(__x86_64__) || defined(__i386__)
   return __rdtsc();
 #else
   return static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
