@@ -1,4 +1,5 @@
-// dasray info: what a volume file holds (dims, type, spacing, range, histogram summary).
+// dasray info: what a volume file holds (dims, type, spacing, range, histogram summary); for
+// DICOM input, first the series found (UID, description, modality, slices, dims).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "dasray/io_medical.h"
 #include "volume_source.h"
 
 namespace dasray::cli {
@@ -57,8 +59,41 @@ Summary summarize(const Volume& v) {
   return s;
 }
 
+std::string dims_text(const Dims& d) {
+  return std::to_string(d.x) + " x " + std::to_string(d.y) + " x " + std::to_string(d.z);
+}
+
+void print_series(const std::string& input, const std::vector<DicomSeriesInfo>& series, const std::string& chosen) {
+  std::printf("%s: %zu DICOM series%s\n", input.c_str(), series.size(),
+              series.size() > 1 ? " (* = read; choose with --series UID)" : "");
+  for (const DicomSeriesInfo& s : series)
+    std::printf("  %s %s  %s  '%s'  %lld slices  %s\n", s.uid == chosen ? "*" : " ", s.uid.c_str(),
+                s.modality.empty() ? "?" : s.modality.c_str(), s.description.c_str(),
+                static_cast<long long>(s.slice_count), dims_text(s.dims).c_str());
+}
+
+nlohmann::json series_json(const std::vector<DicomSeriesInfo>& series) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const DicomSeriesInfo& s : series)
+    list.push_back({{"uid", s.uid},
+                    {"description", s.description},
+                    {"modality", s.modality},
+                    {"slices", s.slice_count},
+                    {"dims", {s.dims.x, s.dims.y, s.dims.z}}});
+  return list;
+}
+
 int run_info(const InfoOptions& o) {
-  const Volume v = o.source.load();
+  std::vector<DicomSeriesInfo> series;
+  const bool dicom = o.source.is_dicom();
+  if (dicom) {
+    series = list_dicom_series(o.source.input);
+    // Listed before reading, so that a series that fails to read still shows what is there.
+    const std::string& chosen = o.source.series_uid.empty() ? series.front().uid : o.source.series_uid;
+    if (!o.json) print_series(o.source.input, series, chosen);
+  }
+  MedicalInfo medical;
+  const Volume v = o.source.load(&medical);
   const Summary s = summarize(v);
   const Vec3 sp = v.spacing_mm(), org = v.origin_mm();
   if (o.json) {
@@ -73,10 +108,26 @@ int run_info(const InfoOptions& o) {
                         {"median", s.p50},
                         {"p99", s.p99},
                         {"histogram16", s.histogram}};
-    std::printf("%s\n", j.dump(2).c_str());
+    if (dicom) {
+      j["series"] = series_json(series);
+      j["series_uid"] = medical.series_uid;
+      j["modality"] = medical.modality;
+      j["description"] = medical.description;
+      if (medical.default_window)
+        j["default_window"] = {{"center", medical.default_window->center}, {"width", medical.default_window->width}};
+      j["warnings"] = medical.warnings;
+    }
+    // DICOM text may be Latin-1 rather than UTF-8: replace what is not UTF-8 instead of throwing.
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return 0;
   }
   std::printf("%s\n", o.source.describe().c_str());
+  if (dicom) {
+    std::printf("  series   %s  %s  '%s'\n", medical.series_uid.c_str(),
+                medical.modality.empty() ? "?" : medical.modality.c_str(), medical.description.c_str());
+    if (medical.default_window)
+      std::printf("  window   center %g  width %g\n", medical.default_window->center, medical.default_window->width);
+  }
   std::printf("  dims     %lld x %lld x %lld  (%s)\n", static_cast<long long>(v.dims().x),
               static_cast<long long>(v.dims().y), static_cast<long long>(v.dims().z),
               std::string(scalar_name(v.type())).c_str());

@@ -11,6 +11,7 @@
 #include "dasray/error.h"
 #include "dasray/image.h"
 #include "dasray/render.h"
+#include "view_presets.h"
 #include "volume_source.h"
 
 namespace dasray::cli {
@@ -28,6 +29,7 @@ struct RenderOptions {
   std::string size = "512x512";
   std::string output = "dasray.png";
   std::string float_output;
+  std::string view;  // --view preset; empty: --azimuth/--elevation alone
   double isovalue = NAN;
   bool no_jitter = false, no_early_termination = false, no_shading = false;
   bool stats = false, json = false;
@@ -100,6 +102,7 @@ int run_render(RenderOptions& o) {
   p.early_termination = !o.no_early_termination;
   p.shading.enabled = !o.no_shading;
   p.isovalue = o.isovalue;
+  if (!o.view.empty()) apply_view(o.view, p.camera);
 
   const auto load_start = std::chrono::steady_clock::now();
   const Volume volume = o.source.load();
@@ -158,8 +161,12 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--tf", o->tf_file, "Transfer function JSON file");
   cmd->add_option("--window", o->window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
   cmd->add_option("--level", o->level, "Grey window centre (data units)");
-  cmd->add_option("--azimuth", o->params.camera.azimuth_deg, "Degrees about the up axis (0 = anterior view)");
-  cmd->add_option("--elevation", o->params.camera.elevation_deg, "Degrees above the horizon")->check(CLI::Range(-90.0, 90.0));
+  add_view_option(*cmd, o->view);
+  cmd->add_option("--azimuth", o->params.camera.azimuth_deg,
+                  "Degrees about the up axis (0 = anterior view, 90 = from the patient's left); with --view, added to it");
+  cmd->add_option("--elevation", o->params.camera.elevation_deg,
+                  "Degrees above the horizon (90 = from above the head); with --view, added to it")
+      ->check(CLI::Range(-90.0, 90.0));
   cmd->add_option("--zoom", o->params.camera.zoom, "Magnification (> 0)")->check(CLI::PositiveNumber);
   cmd->add_flag("--ortho", o->params.camera.orthographic, "Orthographic projection");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");

@@ -1,12 +1,17 @@
 #include "volume_source.h"
 
+#include <cstdio>
+#include <filesystem>
+
 #include "dasray/error.h"
 #include "dasray/phantom.h"
 
 namespace dasray::cli {
 
 void VolumeSource::add_options(CLI::App& command) {
-  command.add_option("input", input, "Volume file (.nrrd .nhdr .mhd .mha, or raw with --dims/--type or a .json sidecar)");
+  command.add_option("input", input,
+                     "Volume: a DICOM folder or file, .nii .nii.gz .hdr, .inv3, .nrrd .nhdr .mhd .mha, or raw with "
+                     "--dims/--type or a .json sidecar");
   command.add_option("--phantom", phantom, "Built-in volume instead of a file: shepp-logan, marschner-lobb, sphere");
   command.add_option("--phantom-size", phantom_size, "Phantom edge length in voxels")->check(CLI::Range(2, 1024));
   command.add_option("--dims", raw_dims, "Raw input: X,Y,Z")->delimiter(',')->expected(3);
@@ -14,12 +19,54 @@ void VolumeSource::add_options(CLI::App& command) {
   command.add_option("--spacing", raw_spacing, "Raw input: spacing in mm, X,Y,Z")->delimiter(',')->expected(3);
   command.add_option("--endian", raw_endian, "Raw input: little or big")->check(CLI::IsMember({"little", "big"}));
   command.add_option("--header-bytes", raw_header_bytes, "Raw input: bytes to skip before the voxels");
+  command.add_option("--series", series_uid,
+                     "DICOM input: SeriesInstanceUID to read (default: the series with the most slices; "
+                     "'dasray info DIR' lists them)");
+  command.add_flag("--allow-irregular-spacing", allow_irregular_spacing,
+                   "DICOM input: accept non-uniform slice steps, missing slices or gantry tilt and resample to the "
+                   "mean step (a warning says so) instead of refusing");
 }
 
-Volume VolumeSource::load() const {
+bool VolumeSource::is_dicom() const {
+  if (input.empty()) return false;
+  const std::filesystem::path path = input;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return true;
+  std::string extension = path.extension().string(), name = path.filename().string();
+  for (std::string* s : {&extension, &name})
+    for (char& c : *s) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (extension == ".nii" || extension == ".hdr" || name.ends_with(".nii.gz") || extension == ".inv3") return false;
+  if (extension == ".dcm" || extension == ".dicom") return true;
+  return raw_dims.empty() && raw_type.empty() && looks_like_dicom(path);
+}
+
+Volume VolumeSource::load(MedicalInfo* info) const {
   if (input.empty() == phantom.empty())
     throw Error(ErrorKind::argument, "give either an input file or --phantom NAME (not both)");
+  const bool dicom = is_dicom();
+  if (!dicom && (!series_uid.empty() || allow_irregular_spacing))
+    throw Error(ErrorKind::argument, std::string(series_uid.empty() ? "--allow-irregular-spacing" : "--series") +
+                                         " applies to DICOM input only (a folder or a DICOM file), not " + describe());
   if (!phantom.empty()) return make_phantom(phantom, phantom_size);
+  if (dicom) {
+    DicomReadOptions options;
+    options.series_uid = series_uid;
+    options.allow_irregular_spacing = allow_irregular_spacing;
+    MedicalInfo local;
+    MedicalInfo& medical = info ? *info : local;
+    Volume volume;
+    try {
+      volume = read_dicom(input, options, &medical);
+    } catch (const Error& e) {
+      // The library names its option; on the command line it is a flag.
+      std::string message = e.what();
+      if (const auto at = message.find("allow_irregular_spacing"); at != std::string::npos)
+        message.replace(at, std::string("allow_irregular_spacing").size(), "--allow-irregular-spacing");
+      throw Error(e.kind(), message);
+    }
+    for (const std::string& warning : medical.warnings) std::fprintf(stderr, "dasray: warning: %s\n", warning.c_str());
+    return volume;
+  }
   std::optional<RawLayout> layout;
   if (!raw_dims.empty() || !raw_type.empty()) {
     if (raw_dims.size() != 3 || raw_type.empty())

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dasray/io.h"
+#include "dasray/io_medical.h"
 #include "dasray/volume.h"
 
 namespace dasray::cli {
@@ -21,11 +22,18 @@ struct VolumeSource {
   std::vector<double> raw_spacing;
   std::string raw_endian = "little";
   std::uint64_t raw_header_bytes = 0;
+  std::string series_uid;                // DICOM: --series UID (empty: the series with most slices)
+  bool allow_irregular_spacing = false;  // DICOM: --allow-irregular-spacing
 
   void add_options(CLI::App& command);
+  // Whether `input` goes to the DICOM reader: a folder, a .dcm/.dicom file, or a file that
+  // starts like DICOM Part 10 (the dispatch read_volume uses).
+  bool is_dicom() const;
   // Loads the file or builds the phantom; throws dasray::Error (argument when neither or
-  // both were given, or the raw layout is incomplete).
-  Volume load() const;
+  // both were given, the raw layout is incomplete, or a DICOM option is given for other input).
+  // DICOM input goes through read_dicom with the series options; its warnings are printed to
+  // stderr and, with `info`, returned there (modality, description, series, window).
+  Volume load(MedicalInfo* info = nullptr) const;
   std::string describe() const { return input.empty() ? "phantom " + phantom : input; }
 };
 
