@@ -36,7 +36,8 @@ json parse_json_file(const std::filesystem::path& json_path) {
   std::ifstream in = io::open_binary(json_path, "the raw sidecar");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& error) {
+  } catch (const json::exception& error) {
+    // parse_error, and also out_of_range for numbers such as 1e400 (found by fuzz_raw_sidecar).
     io::fail(ErrorKind::format, json_path, std::string("is not valid JSON (") + error.what() + ")");
   }
 }

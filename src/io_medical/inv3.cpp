@@ -23,6 +23,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// libarchive's message, which may be NULL (a crash found by fuzz_inv3).
+std::string archive_message(struct archive* a) {
+  const char* message = archive_error_string(a);
+  return message ? message : "unknown libarchive error";
+}
+
+
 struct ArchiveFree {
   void operator()(archive* a) const { archive_read_free(a); }
 };
@@ -119,7 +126,7 @@ std::vector<std::byte> read_entry(archive* a, std::size_t limit, const std::stri
   std::byte chunk[1 << 16];
   for (;;) {
     const la_ssize_t n = archive_read_data(a, chunk, sizeof chunk);
-    if (n < 0) throw Error(ErrorKind::format, where + ": corrupt or truncated archive: " + archive_error_string(a));
+    if (n < 0) throw Error(ErrorKind::format, where + ": corrupt or truncated archive: " + archive_message(a));
     if (n == 0) return data;
     if (data.size() + static_cast<std::size_t>(n) > limit)
       throw Error(ErrorKind::format, where + ": entry is larger than the " + std::to_string(limit) + " bytes expected");
@@ -146,6 +153,12 @@ Volume to_volume(const Project& p, std::vector<std::byte> raw, bool big_endian, 
   Volume volume;
   visit_dtype(p.dtype, where, [&](auto tag) {
     using T = decltype(tag);
+    // The memory guard first: it also rejects shapes whose voxel count overflows (fuzz_inv3).
+    try {
+      checked_volume_bytes(p.dims, ScalarType::uint8);
+    } catch (const Error& e) {
+      throw Error(e.kind() == ErrorKind::memory ? ErrorKind::memory : ErrorKind::format, where + ": " + e.what());
+    }
     const std::size_t count = static_cast<std::size_t>(p.dims.voxel_count());
     if (raw.size() != count * sizeof(T))
       throw Error(ErrorKind::format, where + ": '" + p.matrix_file + "' has " + std::to_string(raw.size()) +
@@ -184,7 +197,7 @@ Volume read_inv3(const fs::path& path, MedicalInfo* info) {
   archive_read_support_filter_gzip(a.get());
   archive_read_support_format_tar(a.get());
   if (archive_read_open_filename(a.get(), path.c_str(), 1 << 16) != ARCHIVE_OK)
-    throw Error(ErrorKind::format, where + ": not a readable gzip'd tar: " + archive_error_string(a.get()));
+    throw Error(ErrorKind::format, where + ": not a readable gzip'd tar: " + archive_message(a.get()));
 
   // Stream the entries; main.plist comes first in InVesalius' files, but a matrix that comes
   // before it is kept until the plist says how to read it.
@@ -208,7 +221,7 @@ Volume read_inv3(const fs::path& path, MedicalInfo* info) {
     }
   }
   if (status != ARCHIVE_OK && status != ARCHIVE_EOF)
-    throw Error(ErrorKind::format, where + ": corrupt or truncated archive: " + archive_error_string(a.get()));
+    throw Error(ErrorKind::format, where + ": corrupt or truncated archive: " + archive_message(a.get()));
   if (!project) throw Error(ErrorKind::format, where + ": no main.plist in the archive (not an InVesalius project?)");
   if (!matrix) throw Error(ErrorKind::format, where + ": no '" + project->matrix_file + "' in the archive");
 

@@ -1,0 +1,43 @@
+// Inputs the fuzzers once crashed on (fuzz/regressions/): each must now be refused with a
+// dasray::Error naming the file, never a crash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dasray/error.h"
+#include "dasray/io.h"
+#include "dasray/io_medical.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kRegressions = fs::path(__FILE__).parent_path().parent_path() / "fuzz" / "regressions";
+
+template <class Read>
+void expect_refused(const std::string& reader, const std::string& extension, Read read) {
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kRegressions / reader)) {
+    if (entry.path().extension() == ".txt") continue;  // notes, not inputs
+    // The readers choose by extension, so give each input the one its harness used.
+    const fs::path input = fs::temp_directory_path() / ("dasray_regression_" + entry.path().stem().string() + extension);
+    fs::copy_file(entry.path(), input, fs::copy_options::overwrite_existing);
+    try {
+      read(input);
+      ADD_FAILURE() << entry.path() << " was accepted";
+    } catch (const dasray::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(input.filename().string()), std::string::npos) << e.what();
+    }
+    fs::remove(input);
+    ++checked;
+  }
+  EXPECT_GT(checked, 0) << "no regression inputs for " << reader;
+}
+}  // namespace
+
+TEST(FuzzRegressions, RawSidecarNumberOverflow) {
+  expect_refused("raw_sidecar", ".json", [](const fs::path& p) { dasray::read_raw_sidecar(p); });
+}
+
+TEST(FuzzRegressions, Inv3NullArchiveMessage) {
+  expect_refused("inv3", ".inv3", [](const fs::path& p) { dasray::read_inv3(p); });
+}
