@@ -6,7 +6,7 @@
 // float x 3). Quantisation error is <= scale/2 = max|grad| / 65534 per component, far below
 // what the step prediction of eq. 8 or Blinn–Phong shading can notice.
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "dasray/sampling.h"
 #include "dasray/volume.h"
@@ -20,8 +20,8 @@ class GradientTable {
   // one-sided at the volume's faces. Throws memory if the table does not fit.
   explicit GradientTable(const Volume& volume);
 
-  bool empty() const { return grad_.empty(); }
-  std::size_t bytes() const { return grad_.size() * sizeof(std::int16_t); }
+  bool empty() const { return count_ == 0; }
+  std::size_t bytes() const { return count_ * sizeof(std::int16_t); }
   float scale() const { return scale_; }
 
   // The gradient stored at the voxel nearest to p_index (the paper's choice).
@@ -39,7 +39,13 @@ class GradientTable {
   }
 
  private:
-  std::vector<std::int16_t> grad_;
+  // Uninitialised and backed by transparent huge pages where the kernel allows: zero-filling
+  // and faulting in 4 KiB pages cost ten times the eq. 10 arithmetic on a 256^3 volume.
+  struct FreeDeleter {
+    void operator()(std::int16_t* p) const;
+  };
+  std::unique_ptr<std::int16_t[], FreeDeleter> grad_;
+  std::size_t count_ = 0;
   float scale_ = 1.0f;
   int nx_ = 0, ny_ = 0, nz_ = 0;
 };

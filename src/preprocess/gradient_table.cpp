@@ -3,8 +3,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "dasray/error.h"
 
@@ -26,7 +29,18 @@ Vec3f central_difference(const GridView<T>& g, int i, int j, int k) {
 // call and dominated the table build.)
 inline std::int16_t quantize(float x) { return static_cast<std::int16_t>(x + (x >= 0 ? 0.5f : -0.5f)); }
 
+// 2 MiB-aligned storage the kernel may back with huge pages; nullptr if allocation fails.
+std::int16_t* allocate_table(std::size_t count) {
+  constexpr std::size_t kHugePage = std::size_t(2) << 20;
+  const std::size_t bytes = (count * sizeof(std::int16_t) + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, bytes);
+  if (p) ::madvise(p, bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
+  return static_cast<std::int16_t*>(p);
+}
+
 }  // namespace
+
+void GradientTable::FreeDeleter::operator()(std::int16_t* p) const { std::free(p); }
 
 GradientTable::GradientTable(const Volume& volume)
     : nx_(int(volume.dims().x)), ny_(int(volume.dims().y)), nz_(int(volume.dims().z)) {
@@ -41,7 +55,9 @@ GradientTable::GradientTable(const Volume& volume)
     const double range = volume.value_max() - volume.value_min();
     scale_ = range > 0 ? static_cast<float>(range / 32767.0) : 1.0f;
     const float inv = 1.0f / scale_;
-    grad_.resize(voxels * 3);
+    count_ = voxels * 3;
+    grad_.reset(allocate_table(count_));
+    if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(count_ * 2 >> 20) + " MiB failed");
     tbb::parallel_for(0, nz_, [&](int k) {
       for (int j = 0; j < ny_; ++j) {
         for (int i = 0; i < nx_; ++i) {
