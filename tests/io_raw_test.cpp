@@ -9,38 +9,14 @@
 #include <limits>
 
 #include "dasray/io.h"
+#include "io_test_support.h"
 #include "test_support.h"
 
 namespace dasray {
 namespace {
 
 using ::testing::HasSubstr;
-
-void write_file(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-// The error fn throws; a test failure (and an empty error) when it throws none.
-template <class Fn>
-Error error_from(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& error) {
-    return error;
-  }
-  ADD_FAILURE() << "expected a dasray::Error";
-  return Error(ErrorKind::io, "");
-}
-
-// Distinct, type-spanning values so a byte swap or an off-by-one shows.
-template <class T>
-T sample_value(std::size_t i) {
-  if constexpr (std::is_same_v<T, float>) return static_cast<float>(i) * 0.37f - 5.0f;
-  if constexpr (std::is_same_v<T, std::int16_t>) return static_cast<std::int16_t>(static_cast<int>((i * 7919) % 65536) - 32768);
-  if constexpr (std::is_same_v<T, std::uint16_t>) return static_cast<std::uint16_t>((i * 40503 + 258) % 65536);
-  if constexpr (std::is_same_v<T, std::uint8_t>) return static_cast<std::uint8_t>((i * 37 + 1) % 256);
-}
+using namespace test;
 
 template <class T>
 Volume sample_volume(Dims dims) {
@@ -48,24 +24,6 @@ Volume sample_volume(Dims dims) {
   for (std::size_t i = 0; i < static_cast<std::size_t>(dims.voxel_count()); ++i) volume.data<T>()[i] = sample_value<T>(i);
   volume.update_range();
   return volume;
-}
-
-// Big-endian bytes of `value`, assembled by hand rather than by the code under test.
-template <class T>
-std::string big_endian_bytes(T value) {
-  std::uint32_t bits = 0;
-  if constexpr (std::is_same_v<T, float>) bits = std::bit_cast<std::uint32_t>(value);
-  else bits = static_cast<std::uint32_t>(static_cast<std::make_unsigned_t<T>>(value));
-  std::string out;
-  for (int shift = static_cast<int>(sizeof(T)) * 8 - 8; shift >= 0; shift -= 8)
-    out += static_cast<char>((bits >> shift) & 0xff);
-  return out;
-}
-
-template <class T>
-std::string little_endian_bytes(T value) {
-  std::string big = big_endian_bytes(value);
-  return std::string(big.rbegin(), big.rend());
 }
 
 template <class T>

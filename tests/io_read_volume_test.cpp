@@ -5,28 +5,14 @@
 #include <fstream>
 
 #include "dasray/io.h"
+#include "io_test_support.h"
 #include "test_support.h"
 
 namespace dasray {
 namespace {
 
 using ::testing::HasSubstr;
-
-void write_file(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-template <class Fn>
-Error error_from(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& error) {
-    return error;
-  }
-  ADD_FAILURE() << "expected a dasray::Error";
-  return Error(ErrorKind::io, "");
-}
+using namespace test;
 
 const std::string kEightVoxels = "\x05\x01\x02\x03\x04\x09\x06\x07";
 
