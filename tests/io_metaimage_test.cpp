@@ -29,12 +29,6 @@ std::string sample_bytes(std::size_t count, bool big_endian) {
   return out;
 }
 
-std::string counting_bytes(std::size_t count, std::size_t first = 0) {
-  std::string out;
-  for (std::size_t i = 0; i < count; ++i) out += static_cast<char>((first + i) & 0xff);
-  return out;
-}
-
 template <class T>
 std::string met_type() {
   if constexpr (std::is_same_v<T, float>) return "MET_FLOAT";

@@ -28,13 +28,6 @@ std::string sample_bytes(std::size_t count, Endian endian) {
   return out;
 }
 
-// 0, 1, 2, ... as uint8: voxel i has value i.
-std::string counting_bytes(std::size_t count, std::size_t first = 0) {
-  std::string out;
-  for (std::size_t i = 0; i < count; ++i) out += static_cast<char>((first + i) & 0xff);
-  return out;
-}
-
 template <class T>
 std::string nrrd_type_name() {
   if constexpr (std::is_same_v<T, float>) return "float";

@@ -77,4 +77,11 @@ std::string little_endian_bytes(T value) {
   return std::string(big.rbegin(), big.rend());
 }
 
+// 0, 1, 2, ... as uint8: voxel i has value i.
+inline std::string counting_bytes(std::size_t count, std::size_t first = 0) {
+  std::string out;
+  for (std::size_t i = 0; i < count; ++i) out += static_cast<char>((first + i) & 0xff);
+  return out;
+}
+
 }  // namespace dasray::test
