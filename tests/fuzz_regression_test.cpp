@@ -41,3 +41,8 @@ TEST(FuzzRegressions, RawSidecarNumberOverflow) {
 TEST(FuzzRegressions, Inv3NullArchiveMessage) {
   expect_refused("inv3", ".inv3", [](const fs::path& p) { dasray::read_inv3(p); });
 }
+
+// GDCM asserts and huge allocations: refused after a probe scan in a child process.
+TEST(FuzzRegressions, DicomInputsThatAbortGdcm) {
+  expect_refused("dicom", ".dcm", [](const fs::path& p) { dasray::read_dicom(p); });
+}

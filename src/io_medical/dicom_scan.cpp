@@ -2,13 +2,29 @@
 #include <gdcmScanner.h>
 #include <gdcmTrace.h>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
 
 #include "io_medical/dicom_internal.h"
+
+// AddressSanitizer reserves terabytes of address space, so the child's RLIMIT_AS must stay off.
+#if defined(__SANITIZE_ADDRESS__)
+#define DASRAY_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DASRAY_ASAN 1
+#endif
+#endif
 
 namespace dasray {
 namespace dicom_detail {
@@ -23,6 +39,7 @@ const gdcm::Tag kModality(0x0008, 0x0060);
 const gdcm::Tag kRows(0x0028, 0x0010);
 const gdcm::Tag kColumns(0x0028, 0x0011);
 const gdcm::Tag kNumberOfFrames(0x0028, 0x0008);
+const gdcm::Tag kSamplesPerPixel(0x0028, 0x0002);
 
 // DICOM pads strings with spaces and UIDs with NUL; drop both ends.
 std::string trimmed(const char* value) {
@@ -40,6 +57,53 @@ std::int64_t to_count(const std::string& text, std::int64_t fallback) {
   char* end = nullptr;
   const long long v = std::strtoll(text.c_str(), &end, 10);
   return end != text.c_str() && v > 0 ? v : fallback;
+}
+
+// Bytes of address space this process maps now (from /proc/self/statm), or 0 if unknown.
+std::size_t mapped_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0;
+  return statm >> pages ? pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) : 0;
+}
+
+// Scans the headers once in a child process first. Debian's GDCM is built with assert() on,
+// and malformed files abort the process inside gdcm::Scanner (found by fuzz_dicom), or make it
+// allocate gigabytes from a bogus length field; neither can be caught in-process. The child
+// gets 256 MiB of address space beyond what is mapped now; if it dies or fails, the parent
+// refuses the input with one line instead of dying with it. Headers are small, so the second
+// scan costs little. Where fork fails, the scan runs unprotected.
+void probe_scan_in_child(const std::vector<std::string>& names, const std::string& where) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return;
+  if (pid == 0) {
+    // GDCM's assert text would be a second, confusing line: the parent reports instead.
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) ::dup2(null_fd, STDERR_FILENO);
+#if !defined(DASRAY_ASAN)
+    const std::size_t mapped = mapped_bytes();
+    if (mapped > 0) {
+      const rlim_t limit = static_cast<rlim_t>(mapped + (std::size_t(256) << 20));
+      const rlimit rl{limit, limit};
+      ::setrlimit(RLIMIT_AS, &rl);
+    }
+#endif
+    try {
+      gdcm::Scanner scanner;
+      scanner.AddTag(kRows);
+      scanner.Scan(names);
+    } catch (...) {
+      ::_exit(3);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  const std::string how = WIFSIGNALED(status) ? "aborted (signal " + std::to_string(WTERMSIG(status)) + ")"
+                                              : "failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
+  throw Error(ErrorKind::format, where + ": GDCM " + how + " reading the DICOM headers: a file is malformed");
 }
 
 }  // namespace
@@ -71,11 +135,13 @@ std::vector<fs::path> collect_files(const fs::path& path) {
 std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::string& where) {
   quiet_gdcm();
   gdcm::Scanner scanner;
-  for (const gdcm::Tag& tag : {kSeriesUid, kSeriesDescription, kModality, kRows, kColumns, kNumberOfFrames})
+  for (const gdcm::Tag& tag :
+       {kSeriesUid, kSeriesDescription, kModality, kRows, kColumns, kNumberOfFrames, kSamplesPerPixel})
     scanner.AddTag(tag);
   std::vector<std::string> names;
   names.reserve(files.size());
   for (const fs::path& f : files) names.push_back(f.string());
+  probe_scan_in_child(names, where);
   try {
     scanner.Scan(names);
   } catch (const std::exception& e) {
@@ -91,6 +157,11 @@ std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::s
     file.rows = to_count(trimmed(scanner.GetValue(name.c_str(), kRows)), 0);
     file.columns = to_count(trimmed(scanner.GetValue(name.c_str(), kColumns)), 0);
     if (file.rows == 0 || file.columns == 0) continue;  // DICOMDIR, SR, RT plans: no pixels
+    // GDCM asserts SamplesPerPixel <= 4 when it decodes pixels; refuse nonsense here.
+    const std::int64_t samples = to_count(trimmed(scanner.GetValue(name.c_str(), kSamplesPerPixel)), 1);
+    if (samples > 4)
+      throw Error(ErrorKind::format, name + ": SamplesPerPixel (0028,0002) is " + std::to_string(samples) +
+                                         ", expected 1 (grey) or 3 (colour)");
     file.frames = to_count(trimmed(scanner.GetValue(name.c_str(), kNumberOfFrames)), 1);
     file.series_uid = trimmed(scanner.GetValue(name.c_str(), kSeriesUid));
     file.description = trimmed(scanner.GetValue(name.c_str(), kSeriesDescription));
