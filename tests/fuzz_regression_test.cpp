@@ -19,7 +19,7 @@ void expect_refused(const std::string& reader, const std::string& extension, Rea
   for (const auto& entry : fs::directory_iterator(kRegressions / reader)) {
     if (entry.path().extension() == ".txt") continue;  // notes, not inputs
     // The readers choose by extension, so give each input the one its harness used.
-    const fs::path input = fs::temp_directory_path() / ("dasray_regression_" + entry.path().stem().string() + extension);
+    const fs::path input = fs::temp_directory_path() / ("dasray_regression_" + entry.path().stem().stem().string() + extension);
     fs::copy_file(entry.path(), input, fs::copy_options::overwrite_existing);
     try {
       read(input);
@@ -45,4 +45,9 @@ TEST(FuzzRegressions, Inv3NullArchiveMessage) {
 // GDCM asserts and huge allocations: refused after a probe scan in a child process.
 TEST(FuzzRegressions, DicomInputsThatAbortGdcm) {
   expect_refused("dicom", ".dcm", [](const fs::path& p) { dasray::read_dicom(p); });
+}
+
+// A forged .nii.gz header that asked niftilib for 3 GB: refused before the allocation.
+TEST(FuzzRegressions, NiftiGzHugeHeaderClaim) {
+  expect_refused("nifti_gz", ".nii.gz", [](const fs::path& p) { dasray::read_nifti(p); });
 }

@@ -2,6 +2,7 @@
 // scl_slope/scl_inter, and the sform/qform affine turned from RAS into LPS.
 extern "C" {
 #include <nifti2_io.h>
+#include <zlib.h>
 }
 
 #include <algorithm>
@@ -12,6 +13,7 @@ extern "C" {
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 #include <unistd.h>
 #include <utility>
 
@@ -96,8 +98,35 @@ void check_header(const nifti_image& nim, const std::string& where) {
 }
 
 // Uncompressed data: the file must hold every voxel the dims promise.
+// Bytes a gzip file decompresses to, counting at most `limit` (zlib's gzread handles
+// multi-member files and stops at corruption).
+std::int64_t gzip_length_up_to(const char* path, std::int64_t limit) {
+  gzFile gz = gzopen(path, "rb");
+  if (!gz) return -1;
+  std::vector<char> buffer(1 << 16);
+  std::int64_t total = 0;
+  while (total < limit) {
+    const int n = gzread(gz, buffer.data(), static_cast<unsigned>(buffer.size()));
+    if (n <= 0) break;
+    total += n;
+  }
+  gzclose(gz);
+  return total;
+}
+
 void check_data_size(const nifti_image& nim, const std::string& where) {
-  if (!nim.iname || nifti_is_gzfile(nim.iname)) return;
+  if (!nim.iname) return;
+  if (nifti_is_gzfile(nim.iname)) {
+    // niftilib callocs the header's full size before it learns the stream is short (a
+    // truncated or forged .nii.gz asked for gigabytes under fuzz_nifti_gz). For big claims,
+    // count the stream first: one extra decompression pass, only where the allocation hurts.
+    constexpr std::int64_t kCountAbove = std::int64_t(64) << 20;
+    const std::int64_t needed = nim.iname_offset + nim.nvox * nim.nbyper;
+    if (needed > kCountAbove && gzip_length_up_to(nim.iname, needed) < needed)
+      throw Error(ErrorKind::format, where + ": header needs " + std::to_string(needed) +
+                                         " bytes, the gzip stream holds fewer (truncated or corrupt)");
+    return;
+  }
   const std::int64_t size = nifti_get_filesize(nim.iname);
   const std::int64_t needed = nim.nvox * nim.nbyper;
   if (size < 0 || nim.iname_offset < 0 || size - nim.iname_offset < needed)
