@@ -91,21 +91,9 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
     p.das.d2 = d2;
     p.das.epsilon = 0.001f;
     const RenderResult r = render(v, tf, p, &gradients);
-    const Camera cam = Camera::fit(p.camera, v, p.width, p.height);
-    double worst = 0;
-    int checked = 0;
-    for (int y = 0; y < p.height; ++y) {
-      for (int x = 0; x < p.width; ++x) {
-        const Ray ray = cam.ray(x, y);
-        const Vec3 to_c = centre - ray.origin;
-        const double along = dot(to_c, ray.direction), perp2 = dot(to_c, to_c) - along * along;
-        if (perp2 > std::pow(0.9 * radius, 2)) continue;
-        worst = std::max(worst, std::fabs(r.depth_mm[y * p.width + x] - (along - std::sqrt(radius * radius - perp2))));
-        ++checked;
-      }
-    }
-    EXPECT_GT(checked, 1000);
-    EXPECT_LT(worst, 0.01) << "D2 = " << d2;
+    const test::DepthError e = test::sphere_depth_error(r, Camera::fit(p.camera, v, p.width, p.height), centre, radius);
+    EXPECT_GT(e.checked, 1000);
+    EXPECT_LT(e.worst, 0.01) << "D2 = " << d2;
     EXPECT_GT(r.stats.bisection_iterations, 0);
   }
 }

@@ -66,24 +66,10 @@ TEST(FirstHitIso, SphereDepthMatchesTheAnalyticDepth) {
   p.step_voxels = 0.5;
   const TransferFunction tf({{-1, {1, 1, 1, 1}}, {1, {1, 1, 1, 1}}});
   const RenderResult r = render(v, tf, p);
-  const Camera cam = Camera::fit(p.camera, v, p.width, p.height);
   const Vec3 centre{(n - 1) / 2.0, (n - 1) / 2.0, (n - 1) / 2.0};
-  int checked = 0;
-  double worst = 0;
-  for (int y = 0; y < p.height; ++y) {
-    for (int x = 0; x < p.width; ++x) {
-      const Ray ray = cam.ray(x, y);
-      const Vec3 to_c = centre - ray.origin;
-      const double along = dot(to_c, ray.direction);
-      const double perp2 = dot(to_c, to_c) - along * along;
-      if (perp2 > std::pow(0.9 * radius, 2)) continue;  // skip grazing rays
-      const double analytic = along - std::sqrt(radius * radius - perp2);
-      worst = std::max(worst, std::fabs(r.depth_mm[y * p.width + x] - analytic));
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 1000);
-  EXPECT_LT(worst, 0.02) << "worst depth error in voxels";
+  const test::DepthError e = test::sphere_depth_error(r, Camera::fit(p.camera, v, p.width, p.height), centre, radius);
+  EXPECT_GT(e.checked, 1000);
+  EXPECT_LT(e.worst, 0.02) << "worst depth error in voxels";
 }
 
 TEST(FixedStep, MarschnerLobbConvergesWithResolution) {
