@@ -51,3 +51,8 @@ TEST(FuzzRegressions, DicomInputsThatAbortGdcm) {
 TEST(FuzzRegressions, NiftiGzHugeHeaderClaim) {
   expect_refused("nifti_gz", ".nii.gz", [](const fs::path& p) { dasray::read_nifti(p); });
 }
+
+// dim[3] times dim[4..7] overflowed int64 before the memory guard (UBSan under fuzz_nifti).
+TEST(FuzzRegressions, NiftiDimsOverflow) {
+  expect_refused("nifti", ".nii", [](const fs::path& p) { dasray::read_nifti(p); });
+}

@@ -92,9 +92,12 @@ void check_header(const nifti_image& nim, const std::string& where) {
   for (std::int64_t n : {nim.nt, nim.nu, nim.nv, nim.nw}) {
     if (n > 1 && __builtin_mul_overflow(rest, n, &rest)) throw Error(ErrorKind::memory, where + ": dims overflow");
   }
+  std::int64_t slices = 0;  // nz times the extra dims; overflowed under fuzz_nifti
+  if (__builtin_mul_overflow(static_cast<std::int64_t>(nim.nz), rest, &slices))
+    throw Error(ErrorKind::memory, where + ": dims overflow");
   const ScalarType wide =
       nim.nbyper >= 4 ? ScalarType::float32 : (nim.nbyper == 2 ? ScalarType::int16 : ScalarType::uint8);
-  checked_volume_bytes({nim.nx, nim.ny, nim.nz * rest}, wide);
+  checked_volume_bytes({nim.nx, nim.ny, slices}, wide);
 }
 
 // Uncompressed data: the file must hold every voxel the dims promise.
