@@ -50,8 +50,7 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     // Sampling: choose positions (eq. 8–9), reconstruct values, refine crossings (Alg. 1).
     const std::uint64_t c0 = stage_ticks();
     int m = 0;
-    auto add_piece = [&](float t_piece, float length, float value) {
-      const std::uint32_t e = table.index(value);
+    auto add_piece = [&](float t_piece, float length, std::uint32_t e) {
       const float w = depth_weight(ctx, t_piece, t0);
       pieces[m++] = {ray.at(t_piece), length, w, e};
       tau += optical_depth_mm(ctx, table.entries[e].a, length, w);
@@ -62,7 +61,9 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       const Vec3f g = StepGradient == Filter::nearest ? gradients.nearest(p) : gradients.trilinear(p);
       const float derivative = g.x * dir.x + g.y * dir.y + g.z * dir.z;
       float step = das_step(T, v, derivative, d1, d2) * ctx.voxel_mm;
-      if (table.lookup(v).a > 0.0f) step = min_of(step, ctx.das_material_mm);
+      // Classified once: the step cap and the piece starting here both use it.
+      const std::uint32_t entry_v = table.index(v);
+      if (table.entries[entry_v].a > 0.0f) step = min_of(step, ctx.das_material_mm);
       const float tn = min_of(t + step, t1);
       const float vn = field.value(ray.at(tn));
       ++samples;
@@ -76,10 +77,10 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
         }
         // The crossing splits the segment: the near part keeps the near value, the far part
         // starts exactly on the isosurface and is shaded there.
-        add_piece(t, c.t - t, v);
-        if (!done) add_piece(c.t, tn - c.t, vn);
+        add_piece(t, c.t - t, entry_v);
+        if (!done) add_piece(c.t, tn - c.t, table.index(vn));
       } else if (!first_hit_only) {
-        add_piece(t, tn - t, v);
+        add_piece(t, tn - t, entry_v);
       }
       t = tn;
       v = vn;
