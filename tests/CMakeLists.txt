@@ -12,6 +12,7 @@ function(dasray_add_test name)
   target_compile_definitions(${name} PRIVATE
     DASRAY_SHARED_DATA="${DASRAY_SHARED_DATA}"
     DASRAY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    DASRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DASRAY_CLI="$<TARGET_FILE:dasray_cli>")
   add_dependencies(${name} dasray_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

@@ -81,7 +81,6 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
   const Volume v = make_sphere_distance(n, radius);
   const GradientTable gradients(v);
   const TransferFunction tf({{-1, {1, 1, 1, 1}}, {1, {1, 1, 1, 1}}});
-  const Vec3 centre{(n - 1) / 2.0, (n - 1) / 2.0, (n - 1) / 2.0};
   for (float d2 : {1.0f, 2.0f, 4.0f}) {
     RenderParams p;
     p.width = p.height = 96;
@@ -91,7 +90,7 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
     p.das.d2 = d2;
     p.das.epsilon = 0.001f;
     const RenderResult r = render(v, tf, p, &gradients);
-    const test::DepthError e = test::sphere_depth_error(r, Camera::fit(p.camera, v, p.width, p.height), centre, radius);
+    const test::DepthError e = test::centred_sphere_depth_error(r, p, v, radius);
     EXPECT_GT(e.checked, 1000);
     EXPECT_LT(e.worst, 0.01) << "D2 = " << d2;
     EXPECT_GT(r.stats.bisection_iterations, 0);

@@ -11,7 +11,8 @@
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kRegressions = fs::path(__FILE__).parent_path().parent_path() / "fuzz" / "regressions";
+// Not __FILE__: a compiler launcher (ccache with base_dir) may make it relative.
+const fs::path kRegressions = fs::path(DASRAY_SOURCE_DIR) / "fuzz" / "regressions";
 
 template <class Read>
 void expect_refused(const std::string& reader, const std::string& extension, Read read) {

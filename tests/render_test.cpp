@@ -66,8 +66,7 @@ TEST(FirstHitIso, SphereDepthMatchesTheAnalyticDepth) {
   p.step_voxels = 0.5;
   const TransferFunction tf({{-1, {1, 1, 1, 1}}, {1, {1, 1, 1, 1}}});
   const RenderResult r = render(v, tf, p);
-  const Vec3 centre{(n - 1) / 2.0, (n - 1) / 2.0, (n - 1) / 2.0};
-  const test::DepthError e = test::sphere_depth_error(r, Camera::fit(p.camera, v, p.width, p.height), centre, radius);
+  const test::DepthError e = test::centred_sphere_depth_error(r, p, v, radius);
   EXPECT_GT(e.checked, 1000);
   EXPECT_LT(e.worst, 0.02) << "worst depth error in voxels";
 }

@@ -45,4 +45,13 @@ inline DepthError sphere_depth_error(const RenderResult& r, const Camera& camera
   return e;
 }
 
+// The same for make_sphere_distance(n, radius), whose sphere sits at the grid centre, seen by
+// the camera `p` fits to the volume.
+inline DepthError centred_sphere_depth_error(const RenderResult& r, const RenderParams& p, const Volume& v,
+                                             double radius) {
+  const Dims d = v.dims();
+  const Vec3 centre{(d.x - 1) / 2.0, (d.y - 1) / 2.0, (d.z - 1) / 2.0};
+  return sphere_depth_error(r, Camera::fit(p.camera, v, p.width, p.height), centre, radius);
+}
+
 }  // namespace dasray::test

@@ -31,7 +31,7 @@ struct RenderOptions {
   std::string float_output;
   std::string view;  // --view preset; empty: --azimuth/--elevation alone
   double isovalue = NAN;
-  bool no_jitter = false, no_early_termination = false, no_shading = false;
+  bool no_jitter = false, no_early_termination = false, no_shading = false, no_skip_empty = false;
   bool stats = false, json = false;
   RenderParams params;
 };
@@ -100,6 +100,7 @@ int run_render(RenderOptions& o) {
   p.filter = o.filter == "nearest" ? Filter::nearest : Filter::trilinear;
   p.jitter = !o.no_jitter;
   p.early_termination = !o.no_early_termination;
+  p.empty_space_skipping = !o.no_skip_empty;
   p.shading.enabled = !o.no_shading;
   p.isovalue = o.isovalue;
   if (!o.view.empty()) apply_view(o.view, p.camera);
@@ -177,6 +178,8 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0.01, 1.0));
   cmd->add_flag("--no-jitter", o->no_jitter, "Start every ray at the segment midpoint (shows wood grain)");
   cmd->add_flag("--no-early-termination", o->no_early_termination, "Composite every ray to its exit");
+  cmd->add_flag("--no-skip-empty", o->no_skip_empty,
+                "Sample empty macrocells too (for DAS: the paper's step rule alone, no safe skipping)");
   cmd->add_flag("--no-shading", o->no_shading, "Emission only, no Blinn-Phong");
   cmd->add_option("-o,--output", o->output, "Output PNG");
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");

@@ -52,6 +52,10 @@ struct RenderParams {
   bool jitter = true;        // per-pixel hashed offset of the first sample (kills wood grain)
   bool early_termination = true;
   double termination_opacity = 0.99;
+  // Jump over macrocells that cannot contribute (fixed, iso, das, das_iso; not mip). Exact for
+  // fixed and iso (same image, fewer samples); for DAS it lengthens steps through cells that
+  // are transparent and exclude T ("safe DAS"); false gives the paper's rule alone.
+  bool empty_space_skipping = true;
   Shading shading;
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
@@ -90,12 +94,14 @@ struct RenderResult {
 };
 
 class GradientTable;
+class MacrocellGrid;
 
 // Renders `volume` as seen by a camera fitted to it. The DAS modes need the volume's gradient
-// table: pass one built earlier (an interactive caller keeps it), or nullptr to build it here,
-// timed as preprocessing. Throws argument on bad parameters.
+// table and empty-space skipping its macrocell grid: pass ones built earlier from the same
+// volume (an interactive caller keeps them), or nullptr to build them here, timed as
+// preprocessing. Throws argument on bad parameters or a grid built for other dims.
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients = nullptr);
+                    const GradientTable* gradients = nullptr, const MacrocellGrid* cells = nullptr);
 
 // The slow reference path: the same renderer, but every sample evaluates `field` at the
 // sample's world position (mm) instead of interpolating voxels. `geometry` supplies the box,

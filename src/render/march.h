@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "dasray/das.h"
+#include "empty_space.h"
 #include "ray_context.h"
 #include "shading.h"
 #include "stage_clock.h"
@@ -46,25 +47,38 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
   const TfTable& table = *ctx.table;
+  const RayInverse inverse(ray);
   float lengths[kChunk], weights[kChunk];
   std::uint32_t entries[kChunk];
   Vec3f points[kChunk];
   float tau = 0;
+  float cell_end = -INFINITY;  // samples before this t lie in a cell known to be occupied
   bool opaque = false;
-  for (std::int64_t k0 = 0; k0 < n && !opaque; k0 += kChunk) {
-    const int chunk = static_cast<int>(n - k0 < kChunk ? n - k0 : kChunk);
+  std::int64_t k = 0;
+  while (k < n && !opaque) {
     const std::uint64_t c0 = stage_ticks();
     int m = 0;
-    while (m < chunk) {
-      const float seg_start = t0 + static_cast<float>(k0 + m) * dt;
+    while (m < kChunk && k < n) {
+      const float seg_start = t0 + static_cast<float>(k) * dt;
       const float seg_len = min_of(dt, t1 - seg_start);
       const float t = seg_start + offset * seg_len;
+      if (ctx.skipper && t >= cell_end) {
+        // Empty space: every sample up to the cell's exit classifies as transparent.
+        const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+        if (cell.empty) {
+          const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
+          k = next > k ? next : k + 1;
+          continue;
+        }
+        cell_end = cell.t_exit;
+      }
       points[m] = ray.at(t);
       entries[m] = table.index(field.value(points[m]));
       lengths[m] = seg_len;
       weights[m] = depth_weight(ctx, t, t0);
       tau += optical_depth_mm(ctx, table.entries[entries[m]].a, seg_len, weights[m]);
       ++m;
+      ++k;
       if (tau >= ctx.termination_depth_mm) {
         opaque = true;
         break;
@@ -131,14 +145,21 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
                    float t1, float offset, RayCounters* counters) {
   PixelOut out;
   const float dt = ctx.step_mm;
+  const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
+  const RayInverse inverse(ray);
   const std::uint64_t c0 = stage_ticks();
   float t_prev = t0;
   float f_prev = field.value(ray.at(t0)) - ctx.isovalue;
   std::int64_t samples = 1;
   float t_hit = NAN;
+  float cell_end = -INFINITY;
   // Sample positions t0 + (k + offset) dt, and t1 last, so a crossing near the exit is seen.
-  for (std::int64_t k = 0; t_prev < t1; ++k) {
+  // In a cell whose range excludes T the value keeps one sign, so after the first sample in
+  // it the ray jumps to the first sample past its exit; the crossing, if any, is bracketed
+  // by that sample and the next.
+  for (std::int64_t k = 0; t_prev < t1;) {
     const float t = min_of(t0 + (static_cast<float>(k) + offset) * dt, t1);
+    ++k;
     if (t <= t_prev) continue;
     const float f = field.value(ray.at(t)) - ctx.isovalue;
     ++samples;
@@ -148,6 +169,15 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
     }
     t_prev = t;
     f_prev = f;
+    if (ctx.skipper && t >= cell_end) {
+      const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+      if (cell.empty) {
+        const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
+        k = next > k ? next : k;
+      } else {
+        cell_end = cell.t_exit;
+      }
+    }
   }
   const std::uint64_t c1 = stage_ticks();
   counters->samples += samples;

@@ -45,6 +45,8 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
   std::int64_t samples = 1;
   float tau = 0;
   DasPiece pieces[kChunk + 1];
+  const RayInverse inverse(ray);
+  float cell_end = -INFINITY;
   bool done = false, opaque = false;
   while (!done && t < t1) {
     // Sampling: choose positions (eq. 8–9), reconstruct values, refine crossings (Alg. 1).
@@ -64,6 +66,13 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       // Classified once: the step cap and the piece starting here both use it.
       const std::uint32_t entry_v = table.index(v);
       if (table.entries[entry_v].a > 0.0f) step = min_of(step, ctx.das_material_mm);
+      // Safe DAS: a cell whose range excludes T (and, compositing, is transparent) holds no
+      // crossing and adds no colour, so the step may run to its exit. Elsewhere eq. 8-9 rule.
+      if (ctx.skipper && t >= cell_end) {
+        const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+        if (cell.empty) step = cell.t_exit - t > step ? cell.t_exit - t : step;
+        else cell_end = cell.t_exit;
+      }
       const float tn = min_of(t + step, t1);
       const float vn = field.value(ray.at(tn));
       ++samples;

@@ -16,8 +16,19 @@ struct IndexRay {
   }
 };
 
+// Empty-space skipping, fixed for a render (empty_space.h walks it); `occupied == nullptr`
+// turns skipping off.
+struct CellSkipper {
+  const std::uint8_t* occupied = nullptr;
+  int cells_x = 0, cells_y = 0, cells_z = 0;
+  float max_x = 0, max_y = 0, max_z = 0;  // n - 1: positions clamp there, as in sampling
+
+  explicit operator bool() const { return occupied != nullptr; }
+};
+
 struct RayContext {
   const TfTable* table = nullptr;
+  CellSkipper skipper;
   std::vector<float> nominal_alpha;  // alpha of each table entry over one full step
   float step_mm = 1;                 // fixed step along the ray
   float voxel_mm = 1;                // the length opacities are specified for

@@ -14,6 +14,7 @@
 #include "dasray/error.h"
 #include "fields.h"
 #include "dasray/gradient_table.h"
+#include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "march_das.h"
 
@@ -192,10 +193,28 @@ RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const Re
 
 bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
 
+// What a ray looks for decides which cells it may skip; MIP looks at every value.
+bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
+  switch (mode) {
+    case RenderMode::fixed: *rule = {true, false, isovalue}; return true;
+    case RenderMode::iso: *rule = {false, true, isovalue}; return true;
+    case RenderMode::das: *rule = {true, true, isovalue}; return true;
+    case RenderMode::das_iso: *rule = {false, true, isovalue}; return true;
+    case RenderMode::mip: return false;
+  }
+  return false;
+}
+
+CellSkipper make_skipper(const MacrocellGrid& grid, const CellOccupancy& occupancy, const Volume& volume) {
+  const Dims d = volume.dims();
+  return {occupancy.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
+          float(d.x - 1), float(d.y - 1), float(d.z - 1)};
+}
+
 }  // namespace
 
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients) {
+                    const GradientTable* gradients, const MacrocellGrid* cells) {
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
@@ -210,13 +229,27 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     if (std::isnan(isovalue)) isovalue = fuzzy.threshold;
     source = &enhanced;
     gradients = nullptr;
+    cells = nullptr;
   }
   const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
-  const RayContext ctx = make_context(*source, tf, params, table, isovalue);
+  RayContext ctx = make_context(*source, tf, params, table, isovalue);
   GradientTable built;
   if (is_das(params.mode) && gradients == nullptr) {
     built = GradientTable(*source);
     gradients = &built;
+  }
+  MacrocellGrid built_cells;
+  CellOccupancy occupancy;
+  SkipRule rule;
+  if (params.empty_space_skipping && skip_rule_for(params.mode, ctx.isovalue, &rule)) {
+    if (cells != nullptr && !(cells->voxel_dims() == source->dims()))
+      throw Error(ErrorKind::argument, "macrocell grid was built for a volume of other dims");
+    if (cells == nullptr) {
+      built_cells = MacrocellGrid(*source);
+      cells = &built_cells;
+    }
+    occupancy = CellOccupancy(*cells, table, rule);
+    ctx.skipper = make_skipper(*cells, occupancy, *source);
   }
   const double preprocess_ms = ms_since(start);
   return visit_scalar(source->type(), [&](auto tag) {
