@@ -36,8 +36,19 @@ endif()
 
 # One source folder per stage; new files are picked up without editing this list.
 file(GLOB_RECURSE dasray_sources CONFIGURE_DEPENDS src/*.cpp)
+# The AVX2 kernels are compiled for that target alone and picked at run time
+# (src/render/simd/dispatch.cpp); contraction stays off so they match the scalar path exactly.
+set(dasray_simd_source ${CMAKE_CURRENT_SOURCE_DIR}/src/render/simd/trilinear_run_avx2.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${dasray_simd_source} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+else()
+  list(REMOVE_ITEM dasray_sources ${dasray_simd_source})
+endif()
 add_library(dasray ${dasray_sources})
 add_library(dasray::dasray ALIAS dasray)
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_definitions(dasray PRIVATE DASRAY_NO_SIMD)
+endif()
 target_include_directories(dasray PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

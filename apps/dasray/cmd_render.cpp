@@ -31,7 +31,7 @@ struct RenderOptions {
   std::string float_output;
   std::string view;  // --view preset; empty: --azimuth/--elevation alone
   double isovalue = NAN;
-  bool no_jitter = false, no_early_termination = false, no_shading = false, no_skip_empty = false;
+  bool no_jitter = false, no_early_termination = false, no_shading = false, no_skip_empty = false, shade_on_the_fly = false;
   bool stats = false, json = false;
   RenderParams params;
 };
@@ -101,6 +101,7 @@ int run_render(RenderOptions& o) {
   p.jitter = !o.no_jitter;
   p.early_termination = !o.no_early_termination;
   p.empty_space_skipping = !o.no_skip_empty;
+  p.shade_from_table = !o.shade_on_the_fly;
   p.shading.enabled = !o.no_shading;
   p.isovalue = o.isovalue;
   if (!o.view.empty()) apply_view(o.view, p.camera);
@@ -139,8 +140,8 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--d-material", o->params.das.d_material,
                   "DAS largest step inside non-transparent material (voxels; 0 = D2, the paper)")
       ->check(CLI::Range(0.0, 64.0));
-  cmd->add_flag("--shade-from-table", o->params.das.shade_from_table,
-                "DAS: shade with the precomputed gradient table (faster, differs from the reference)");
+  cmd->add_flag("--shade-on-the-fly", o->shade_on_the_fly,
+                "Shade with central differences of the reconstructed field at each sample instead of the trilinear gradient table");
   cmd->add_flag("--enhance", o->params.enhance,
                 "Fuzzy-enhance the volume first (Pal-King + INT); its automatic threshold becomes the default --iso");
   cmd->add_option("--fuzzy-iterations", o->params.fuzzy.iterations, "How many times INT is applied")

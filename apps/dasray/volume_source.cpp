@@ -5,6 +5,7 @@
 
 #include "dasray/error.h"
 #include "dasray/phantom.h"
+#include "dasray/resample.h"
 
 namespace dasray::cli {
 
@@ -13,6 +14,9 @@ void VolumeSource::add_options(CLI::App& command) {
                      "Volume: a DICOM folder or file, .nii .nii.gz .hdr, .inv3, .nrrd .nhdr .mhd .mha, or raw with "
                      "--dims/--type or a .json sidecar");
   command.add_option("--phantom", phantom, "Built-in volume instead of a file: shepp-logan, marschner-lobb, sphere");
+  command.add_option("--resample", resample_dims, "Resample trilinearly to X,Y,Z voxels over the same box (e.g. 256,256,256)")
+      ->delimiter(',')
+      ->expected(3);
   command.add_option("--phantom-size", phantom_size, "Phantom edge length in voxels")->check(CLI::Range(2, 1024));
   command.add_option("--dims", raw_dims, "Raw input: X,Y,Z")->delimiter(',')->expected(3);
   command.add_option("--type", raw_type, "Raw input: uint8, uint16, int16 or float32");
@@ -41,6 +45,14 @@ bool VolumeSource::is_dicom() const {
 }
 
 Volume VolumeSource::load(MedicalInfo* info) const {
+  Volume volume = load_as_stored(info);
+  if (resample_dims.empty()) return volume;
+  for (std::int64_t n : resample_dims)
+    if (n < 2 || n > 4096) throw Error(ErrorKind::argument, "--resample: each dim must be 2..4096");
+  return resample(volume, {resample_dims[0], resample_dims[1], resample_dims[2]});
+}
+
+Volume VolumeSource::load_as_stored(MedicalInfo* info) const {
   if (input.empty() == phantom.empty())
     throw Error(ErrorKind::argument, "give either an input file or --phantom NAME (not both)");
   const bool dicom = is_dicom();

@@ -24,6 +24,7 @@ struct VolumeSource {
   std::uint64_t raw_header_bytes = 0;
   std::string series_uid;                // DICOM: --series UID (empty: the series with most slices)
   bool allow_irregular_spacing = false;  // DICOM: --allow-irregular-spacing
+  std::vector<std::int64_t> resample_dims;  // --resample X,Y,Z (empty: as stored)
 
   void add_options(CLI::App& command);
   // Whether `input` goes to the DICOM reader: a folder, a .dcm/.dicom file, or a file that
@@ -33,7 +34,9 @@ struct VolumeSource {
   // both were given, the raw layout is incomplete, or a DICOM option is given for other input).
   // DICOM input goes through read_dicom with the series options; its warnings are printed to
   // stderr and, with `info`, returned there (modality, description, series, window).
+  // With --resample, the loaded volume is then resampled trilinearly over the same box.
   Volume load(MedicalInfo* info = nullptr) const;
+  Volume load_as_stored(MedicalInfo* info) const;
   std::string describe() const { return input.empty() ? "phantom " + phantom : input; }
 };
 

@@ -5,6 +5,7 @@
 // Layout: int16 x 3 per voxel with one float scale per volume (6 bytes/voxel, half of
 // float x 3). Quantisation error is <= scale/2 = max|grad| / 65534 per component, far below
 // what the step prediction of eq. 8 or Blinn–Phong shading can notice.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -31,8 +32,30 @@ class GradientTable {
     const int k = static_cast<int>(detail::clampf(p.z, 0.0f, float(nz_ - 1)) + 0.5f);
     return at(i, j, k);
   }
-  // Trilinear interpolation of the stored gradients (our quality option).
-  Vec3f trilinear(Vec3f p) const;
+  // Trilinear interpolation of the stored gradients. Central differences and trilinear
+  // interpolation are both linear and shift-invariant, so this equals the central difference
+  // of the trilinear field (what the reference shades with) away from the faces, at a third
+  // of the memory reads. The scale is applied once, after the lerps.
+  [[gnu::always_inline]] Vec3f trilinear(Vec3f p) const {
+    int i0, si, j0, sj, k0, sk;
+    float u, v, w;
+    detail::split(p.x, nx_, &i0, &si, &u);
+    detail::split(p.y, ny_, &j0, &sj, &v);
+    detail::split(p.z, nz_, &k0, &sk, &w);
+    const std::int16_t* c = &grad_[3 * (std::size_t(i0) + std::size_t(nx_) * (j0 + std::size_t(ny_) * k0))];
+    const std::ptrdiff_t ox = 3 * si, oy = std::ptrdiff_t(3) * nx_ * sj, oz = std::ptrdiff_t(3) * nx_ * ny_ * sk;
+    float out[3];
+    for (int a = 0; a < 3; ++a) {
+      const auto at = [c, a](std::ptrdiff_t offset) { return static_cast<float>(c[offset + a]); };
+      const float c00 = at(0) + (at(ox) - at(0)) * u;
+      const float c10 = at(oy) + (at(ox + oy) - at(oy)) * u;
+      const float c01 = at(oz) + (at(ox + oz) - at(oz)) * u;
+      const float c11 = at(oy + oz) + (at(ox + oy + oz) - at(oy + oz)) * u;
+      const float c0 = c00 + (c10 - c00) * v, c1 = c01 + (c11 - c01) * v;
+      out[a] = (c0 + (c1 - c0) * w) * scale_;
+    }
+    return {out[0], out[1], out[2]};
+  }
   Vec3f at(int i, int j, int k) const {
     const std::int16_t* g = &grad_[3 * (std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k))];
     return {g[0] * scale_, g[1] * scale_, g[2] * scale_};

@@ -32,9 +32,6 @@ struct DasParams {
   float epsilon = 0.01f;  // bisection stops when the bracket is shorter (voxels)
   int max_iterations = 10;  // bisection cap (Algorithm 1's "Total")
   Filter step_gradient = Filter::nearest;  // the paper takes the nearest table entry
-  // Shade from the gradient table (trilinear, cheap) instead of the central differences of
-  // the reconstructed field that the fixed-step reference uses (same shading, comparable).
-  bool shade_from_table = false;
 };
 
 // Blinn–Phong with a headlight (light at the eye, so the half vector is the view vector).
@@ -57,6 +54,11 @@ struct RenderParams {
   // are transparent and exclude T ("safe DAS"); false gives the paper's rule alone.
   bool empty_space_skipping = true;
   Shading shading;
+  // Shade with the trilinear gradient table (eq. 10 at the voxels, interpolated), built as
+  // preprocessing if not passed in: the same central differences as computing them from the
+  // reconstructed field at each sample (exactly so away from the faces, up to the table's
+  // quantisation), at a third of the reads. false: differences of the field at each sample.
+  bool shade_from_table = true;
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
   DasParams das;
@@ -109,5 +111,11 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
 using WorldField = std::function<double(Vec3 p_world)>;
 RenderResult render_analytic(const Volume& geometry, const WorldField& field, const TransferFunction& tf,
                              const RenderParams& params);
+
+// The fixed-step sampling stage uses AVX2 + FMA kernels where the CPU has them (16-bit
+// voxels, trilinear); they give the same values as the scalar path. For tests and
+// benchmarks: turn them off or on for renders that start afterwards.
+void set_simd_kernels(bool enabled);
+bool simd_kernels_available();
 
 }  // namespace dasray

@@ -72,19 +72,4 @@ GradientTable::GradientTable(const Volume& volume)
   });
 }
 
-Vec3f GradientTable::trilinear(Vec3f p) const {
-  int i0, si, j0, sj, k0, sk;
-  float u, v, w;
-  detail::split(p.x, nx_, &i0, &si, &u);
-  detail::split(p.y, ny_, &j0, &sj, &v);
-  detail::split(p.z, nz_, &k0, &sk, &w);
-  const int i1 = i0 + si, j1 = j0 + sj, k1 = k0 + sk;
-  auto lerp = [](Vec3f a, Vec3f b, float t) {
-    return Vec3f{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t};
-  };
-  const Vec3f c0 = lerp(lerp(at(i0, j0, k0), at(i1, j0, k0), u), lerp(at(i0, j1, k0), at(i1, j1, k0), u), v);
-  const Vec3f c1 = lerp(lerp(at(i0, j0, k1), at(i1, j0, k1), u), lerp(at(i0, j1, k1), at(i1, j1, k1), u), v);
-  return lerp(c0, c1, w);
-}
-
 }  // namespace dasray

@@ -3,14 +3,39 @@
 #include "dasray/render.h"
 #include "dasray/sampling.h"
 #include "ray_context.h"
+#include "simd/trilinear_run.h"
 
 namespace dasray {
+
+// Values of a run of full-length fixed-step samples (simd::RunGeometry), one at a time.
+template <class Field>
+void values_one_by_one(const Field& field, const simd::RunGeometry& r, float* out) {
+  for (int i = 0; i < r.count; ++i) {
+    const float t = (r.t0 + static_cast<float>(r.k + i) * r.dt) + r.offset * r.dt;
+    out[i] = field.value({r.origin.x + r.direction.x * t, r.origin.y + r.direction.y * t, r.origin.z + r.direction.z * t});
+  }
+}
 
 template <class T, Filter F>
 struct VoxelField {
   GridView<T> grid;
+  bool simd = false;  // the AVX2 trilinear run kernel applies
+
+  explicit VoxelField(const Volume& volume) : grid(volume) {
+#if !defined(DASRAY_NO_SIMD)
+    if constexpr (F == Filter::trilinear) simd = simd::avx2_run_available(grid);
+#endif
+  }
   float value(Vec3f p) const { return sample<T, F>(grid, p); }
   Vec3f gradient(Vec3f p) const { return gradient_central<T, F>(grid, p); }
+  void values(const simd::RunGeometry& r, float* out) const {
+#if !defined(DASRAY_NO_SIMD)
+    if constexpr (F == Filter::trilinear && sizeof(T) == 2) {
+      if (simd) return simd::trilinear_run_avx2(grid, r, out);
+    }
+#endif
+    values_one_by_one(*this, r, out);
+  }
 };
 
 // Evaluates a world-space function at index-space points. It follows the voxel field's
@@ -30,6 +55,7 @@ struct AnalyticField {
     return (*field)(origin_mm + world_from_scaled * mul(q, spacing_mm));
   }
   float value(Vec3f p) const { return static_cast<float>(at(p)); }
+  void values(const simd::RunGeometry& r, float* out) const { values_one_by_one(*this, r, out); }
   Vec3f gradient(Vec3f p) const {
     return {static_cast<float>(0.5 * (at({p.x + 1, p.y, p.z}) - at({p.x - 1, p.y, p.z}))),
             static_cast<float>(0.5 * (at({p.x, p.y + 1, p.z}) - at({p.x, p.y - 1, p.z}))),

@@ -40,17 +40,31 @@ inline void composite_over(Rgba* acc, const Rgba& c, float alpha) {
 // Early termination is decided in the sampling stage from the optical depth
 // tau = sum(sigma * length): the composited opacity is exactly 1 - exp(-tau), so sampling
 // stops at the sample that makes the ray opaque and no sample is wasted past it.
+//
+// The sampling stage works in runs: consecutive full-length samples inside one occupied
+// macrocell are reconstructed in one batch (field.values: eight at a time where SIMD
+// applies) and classified in a tight loop; only the drawing stage recomputes the positions,
+// and only for the samples that are not transparent.
 template <class Field>
-PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& ray, Vec3 view, float t0,
+PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& ray, const ShadingRay& view, float t0,
                      float t1, float offset, RayCounters* counters) {
   PixelOut out;
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
+  if (n <= 0) return out;
   const TfTable& table = *ctx.table;
   const RayInverse inverse(ray);
-  float lengths[kChunk], weights[kChunk];
+  // The position and length of sample k, as both stages compute them.
+  const auto segment_length = [&](std::int64_t k) { return min_of(dt, t1 - (t0 + static_cast<float>(k) * dt)); };
+  const auto position = [&](std::int64_t k) {
+    const float seg_start = t0 + static_cast<float>(k) * dt;
+    return seg_start + offset * min_of(dt, t1 - seg_start);
+  };
+  // Samples [0, n_full) have full-length segments; the last one may be shorter.
+  const std::int64_t n_full = segment_length(n - 1) == dt ? n : n - 1;
+  float values[kChunk + 8];  // room for a SIMD kernel's last partial vector
   std::uint32_t entries[kChunk];
-  Vec3f points[kChunk];
+  std::int64_t index_of[kChunk];
   float tau = 0;
   float cell_end = -INFINITY;  // samples before this t lie in a cell known to be occupied
   bool opaque = false;
@@ -58,30 +72,43 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
   while (k < n && !opaque) {
     const std::uint64_t c0 = stage_ticks();
     int m = 0;
-    while (m < kChunk && k < n) {
-      const float seg_start = t0 + static_cast<float>(k) * dt;
-      const float seg_len = min_of(dt, t1 - seg_start);
-      const float t = seg_start + offset * seg_len;
-      if (ctx.skipper && t >= cell_end) {
-        // Empty space: every sample up to the cell's exit classifies as transparent.
-        const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
-        if (cell.empty) {
-          const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
-          k = next > k ? next : k + 1;
-          continue;
+    while (m < kChunk && k < n && !opaque) {
+      std::int64_t run_end = n_full;  // the run stops at the short segment or the cell's exit
+      if (ctx.skipper) {
+        const float t = position(k);
+        if (t >= cell_end) {
+          // Empty space: every sample up to the cell's exit classifies as transparent.
+          const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+          if (cell.empty) {
+            const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
+            k = next > k ? next : k + 1;
+            continue;
+          }
+          cell_end = cell.t_exit;
         }
-        cell_end = cell.t_exit;
+        const std::int64_t exit_k = first_sample_at_or_after(cell_end, t0, dt, offset, n);
+        run_end = exit_k < run_end ? exit_k : run_end;
       }
-      points[m] = ray.at(t);
-      entries[m] = table.index(field.value(points[m]));
-      lengths[m] = seg_len;
-      weights[m] = depth_weight(ctx, t, t0);
-      tau += optical_depth_mm(ctx, table.entries[entries[m]].a, seg_len, weights[m]);
-      ++m;
-      ++k;
-      if (tau >= ctx.termination_depth_mm) {
-        opaque = true;
-        break;
+      int run = 1;
+      if (k < run_end) {
+        const std::int64_t left = run_end - k;
+        run = static_cast<int>(left < kChunk - m ? left : kChunk - m);
+        field.values({ray.origin, ray.direction, t0, dt, offset, k, run}, values + m);
+      } else {
+        values[m] = field.value(ray.at(position(k)));  // the short last segment, or a lone sample
+      }
+      for (int i = m; i < m + run; ++i) entries[i] = table.index(values[i]);
+      for (int i = 0; i < run; ++i, ++m, ++k) {
+        index_of[m] = k;
+        const float sigma = table.entries[entries[m]].a;
+        tau += ctx.distance_weighted
+                   ? optical_depth_mm(ctx, sigma, segment_length(k), depth_weight(ctx, position(k), t0))
+                   : sigma * segment_length(k);
+        if (tau >= ctx.termination_depth_mm) {
+          opaque = true;
+          ++m;
+          break;
+        }
       }
     }
     const std::uint64_t c1 = stage_ticks();
@@ -89,10 +116,10 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     for (int i = 0; i < m; ++i) {
       const Rgba& entry = table.entries[entries[i]];
       if (entry.a <= 0.0f) continue;
-      const float alpha = (lengths[i] == dt ? ctx.nominal_alpha[entries[i]]
-                                            : 1.0f - std::exp(-entry.a * lengths[i] / ctx.voxel_mm)) *
-                          weights[i];
-      composite_over(&out.color, shade(ctx, entry, field.gradient(points[i]), view), alpha);
+      const float length = segment_length(index_of[i]), t = position(index_of[i]);
+      const float alpha = (length == dt ? ctx.nominal_alpha[entries[i]] : 1.0f - std::exp(-entry.a * length / ctx.voxel_mm)) *
+                          depth_weight(ctx, t, t0);
+      composite_over(&out.color, shade(ctx, entry, shading_gradient(field, ctx, ray.at(t)), view), alpha);
     }
     counters->sampling_ticks += c1 - c0;
     counters->drawing_ticks += stage_ticks() - c1;
@@ -141,7 +168,7 @@ float refine_crossing(const Field& field, const RayContext& ctx, const IndexRay&
 // First-hit isosurface: step until the value crosses the isovalue (either direction), refine,
 // and shade the hit as an opaque surface.
 template <class Field>
-PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ray, Vec3 view, float t0,
+PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ray, const ShadingRay& view, float t0,
                    float t1, float offset, RayCounters* counters) {
   PixelOut out;
   const float dt = ctx.step_mm;
@@ -182,7 +209,7 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
   const std::uint64_t c1 = stage_ticks();
   counters->samples += samples;
   if (!std::isnan(t_hit)) {
-    const Rgba lit = shade(ctx, ctx.iso_color, field.gradient(ray.at(t_hit)), view);
+    const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(field, ctx, ray.at(t_hit)), view);
     out.color = {lit.r, lit.g, lit.b, 1.0f};
     out.depth_mm = t_hit;
     ++counters->terminated_early;

@@ -30,7 +30,7 @@ struct DasPiece {
 // crossing is returned as an opaque shaded surface.
 template <class Field, Filter StepGradient>
 PixelOut march_das(const Field& field, const GradientTable& gradients, const RayContext& ctx, const IndexRay& ray,
-                   Vec3 view, float t0, float t1, float offset, bool first_hit_only, RayCounters* counters) {
+                   const ShadingRay& view, float t0, float t1, float offset, bool first_hit_only, RayCounters* counters) {
   PixelOut out;
   const TfTable& table = *ctx.table;
   const float T = ctx.isovalue;
@@ -38,7 +38,6 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
   const auto f = [&](float t) { return field.value(ray.at(t)) - T; };
   // d/dt of the value along the ray, per voxel length: grad_index · dir_index * voxel_mm.
   const Vec3f dir{ray.direction.x * ctx.voxel_mm, ray.direction.y * ctx.voxel_mm, ray.direction.z * ctx.voxel_mm};
-  auto shading_gradient = [&](Vec3f p) { return ctx.das_shade_from_table ? gradients.trilinear(p) : field.gradient(p); };
 
   float t = min_of(t0 + offset * ctx.das_d1_mm, t1);
   float v = field.value(ray.at(t));
@@ -101,10 +100,10 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       if (entry.a <= 0.0f || pieces[i].length <= 0.0f) continue;
       const float alpha =
           (1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm)) * pieces[i].weight;
-      composite_over(&out.color, shade(ctx, entry, shading_gradient(pieces[i].point), view), alpha);
+      composite_over(&out.color, shade(ctx, entry, shading_gradient(field, ctx, pieces[i].point), view), alpha);
     }
     if (first_hit_only && !std::isinf(out.depth_mm)) {
-      const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(ray.at(out.depth_mm)), view);
+      const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(field, ctx, ray.at(out.depth_mm)), view);
       out.color = {lit.r, lit.g, lit.b, 1.0f};
       opaque = true;
     }

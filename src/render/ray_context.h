@@ -8,6 +8,8 @@
 
 namespace dasray {
 
+class GradientTable;
+
 // A ray transformed into index space: p_index(t) = origin + direction * t, t in world mm.
 struct IndexRay {
   Vec3f origin, direction;
@@ -36,13 +38,18 @@ struct RayContext {
   // -ln(1 - termination opacity) * voxel_mm, or +inf without early termination.
   float termination_depth_mm = INFINITY;
   Shading shading;
+  // pow(x, shininess) at x = i / kSpecularSteps.
+  static constexpr int kSpecularSteps = 1024;
+  float specular_table[kSpecularSteps + 1] = {};
+  Vec3f inv_spacing2;  // 1 / spacing^2 per axis, for |gradient| in world units
+  // Shade from this table's trilinear gradients (nullptr: central differences of the field).
+  const GradientTable* shading_table = nullptr;
   float isovalue = 0;
   Rgba iso_color;
   int iso_refine_iterations = 12;
   // DAS, converted to mm.
   float das_d1_mm = 0, das_d2_mm = 0, das_material_mm = 0, das_epsilon_mm = 0;
   int das_max_iterations = 10;
-  bool das_shade_from_table = false;
   // Eq. 15–19 depth weighting; s = (t - t_enter) / diagonal_mm.
   DistanceParams distance;
   bool distance_weighted = false;

@@ -62,6 +62,10 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
                                  ? static_cast<float>(-std::log(1.0 - p.termination_opacity)) * ctx.voxel_mm
                                  : INFINITY;
   ctx.shading = p.shading;
+  for (int i = 0; i <= RayContext::kSpecularSteps; ++i)
+    ctx.specular_table[i] = std::pow(float(i) / RayContext::kSpecularSteps, p.shading.shininess);
+  const Vec3 sp = geometry.spacing_mm();
+  ctx.inv_spacing2 = {float(1 / (sp.x * sp.x)), float(1 / (sp.y * sp.y)), float(1 / (sp.z * sp.z))};
   const double iso = std::isnan(isovalue) ? tf.first_opaque_value() : isovalue;
   ctx.isovalue = static_cast<float>(iso);
   const Rgba c = tf.evaluate(iso);
@@ -72,7 +76,6 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.das_material_mm = (p.das.d_material > 0 ? std::fmin(p.das.d_material, p.das.d2) : p.das.d2) * ctx.voxel_mm;
   ctx.das_epsilon_mm = p.das.epsilon * ctx.voxel_mm;
   ctx.das_max_iterations = p.das.max_iterations;
-  ctx.das_shade_from_table = p.das.shade_from_table;
   ctx.distance = p.distance;
   ctx.distance_weighted = p.distance.fn != DistanceFunction::none;
   ctx.inv_diagonal_mm = static_cast<float>(1.0 / (2.0 * world_radius(geometry)));
@@ -125,7 +128,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
         if (!hit) continue;
         ++counters.rays;
         const float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
-        const Vec3 view = world_ray.direction;
+        const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
         PixelOut out;
         switch (p.mode) {
           case RenderMode::fixed:
@@ -188,7 +191,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
 template <class T, Filter F>
 RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
                            const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
-  return cast_all(VoxelField<T, F>{GridView<T>(volume)}, volume, ctx, p, gradients, start, preprocess_ms);
+  return cast_all(VoxelField<T, F>(volume), volume, ctx, p, gradients, start, preprocess_ms);
 }
 
 bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
@@ -234,10 +237,12 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
   GradientTable built;
-  if (is_das(params.mode) && gradients == nullptr) {
+  const bool shade_from_table = params.shading.enabled && params.shade_from_table && params.mode != RenderMode::mip;
+  if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
     built = GradientTable(*source);
     gradients = &built;
   }
+  if (shade_from_table) ctx.shading_table = gradients;
   MacrocellGrid built_cells;
   CellOccupancy occupancy;
   SkipRule rule;

@@ -1,0 +1,96 @@
+// Frame times of the issue-7 targets: a CT head at 512x512, ct-bone, shading on, over a
+// rotating set of 12 views, with the per-render preprocessing (gradient table, macrocell
+// grid) kept as a viewer keeps it. The volume is DASRAY_BENCH_VOLUME (any readable file,
+// e.g. the Cranium CT resampled with `dasray convert --resample 256,256,256`), or the
+// Shepp–Logan phantom with a visible note.
+//
+// Counters: samples_per_core_s divides the real samples by the process CPU time, so it is
+// the per-core throughput even on a shared machine; real time per frame is the frame time.
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+
+#include "dasray/gradient_table.h"
+#include "dasray/io.h"
+#include "dasray/macrocell_grid.h"
+#include "dasray/phantom.h"
+#include "dasray/render.h"
+
+using namespace dasray;
+
+namespace {
+
+struct Scene {
+  Volume volume;
+  GradientTable gradients;
+  MacrocellGrid cells;
+};
+
+const Scene& scene() {
+  static const Scene s = [] {
+    Scene sc;
+    if (const char* path = std::getenv("DASRAY_BENCH_VOLUME")) {
+      sc.volume = read_volume(path);
+    } else {
+      std::fprintf(stderr, "frame_bench: DASRAY_BENCH_VOLUME not set; using the 256^3 Shepp-Logan phantom\n");
+      sc.volume = make_shepp_logan(256);
+    }
+    sc.gradients = GradientTable(sc.volume);
+    sc.cells = MacrocellGrid(sc.volume);
+    return sc;
+  }();
+  return s;
+}
+
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Args: mode (0 fixed, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
+// SIMD kernels.
+void BM_Frame(benchmark::State& state) {
+  const Scene& s = scene();
+  const TransferFunction tf = make_preset("ct-bone", s.volume);
+  RenderParams p;
+  p.mode = static_cast<RenderMode>(state.range(0));
+  p.step_voxels = double(state.range(1)) / 100.0;
+  p.empty_space_skipping = state.range(2) != 0;
+  p.threads = static_cast<int>(state.range(3));
+  p.width = p.height = static_cast<int>(state.range(4));
+  set_simd_kernels(state.range(5) != 0);
+  std::int64_t samples = 0, frames = 0;
+  double cpu = 0;
+  for (auto _ : state) {
+    p.camera.azimuth_deg = 30.0 * double(frames % 12);
+    p.camera.elevation_deg = 15.0;
+    const double c0 = process_cpu_seconds();
+    const RenderResult r = render(s.volume, tf, p, &s.gradients, &s.cells);
+    cpu += process_cpu_seconds() - c0;
+    samples += r.stats.samples;
+    ++frames;
+  }
+  set_simd_kernels(true);
+  state.counters["samples_per_core_s"] = cpu > 0 ? double(samples) / cpu : 0.0;
+  state.counters["samples_per_frame"] = double(samples) / double(frames);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Frame)
+    ->ArgNames({"mode", "step100", "skip", "threads", "size", "simd"})
+    ->Args({3, 50, 1, 2, 512, 1})   // DAS (safe), target <= 50 ms
+    ->Args({3, 50, 0, 2, 512, 1})   // DAS, the paper's rule alone
+    ->Args({0, 50, 1, 2, 512, 1})   // fixed 0.5 + ESS + ERT, target <= 70 ms
+    ->Args({0, 50, 0, 2, 512, 1})   // fixed 0.5 + ERT, no skipping
+    ->Args({0, 50, 0, 2, 512, 0})   // the same, scalar sampling
+    ->Args({0, 50, 1, 2, 512, 0})   // fixed 0.5 + ESS + ERT, scalar sampling
+    ->Args({4, 50, 1, 2, 512, 1})   // das-iso, target <= 20 ms
+    ->Args({0, 50, 1, 1, 512, 1})   // scaling: one thread
+    ->Args({0, 50, 1, 2, 256, 1})   // scaling: a quarter of the pixels
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(12);
