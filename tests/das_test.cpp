@@ -75,6 +75,29 @@ TEST(GradientTable, RampIsExactAndTrilinearLookupMatches) {
   EXPECT_EQ(table.bytes(), std::size_t(12 * 10 * 8 * 3 * 2));
 }
 
+// Every entry, faces included, is eq. 10 at that voxel to within half a quantisation step.
+TEST(GradientTable, EveryVoxelMatchesVoxelGradient) {
+  Volume v({9, 7, 5}, ScalarType::int16);
+  std::uint32_t h = 12345;
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 9; ++i) {
+        h = h * 1664525u + 1013904223u;
+        v.set_value(i, j, k, double(int(h >> 20) - 2048));
+      }
+  v.update_range();
+  const GradientTable table(v);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 9; ++i) {
+        const Vec3 want = voxel_gradient(v, i, j, k);
+        const Vec3f got = table.at(i, j, k);
+        EXPECT_NEAR(got.x, want.x, 0.51 * table.scale()) << i << "," << j << "," << k;
+        EXPECT_NEAR(got.y, want.y, 0.51 * table.scale()) << i << "," << j << "," << k;
+        EXPECT_NEAR(got.z, want.z, 0.51 * table.scale()) << i << "," << j << "," << k;
+      }
+}
+
 TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
   const int n = 128;
   const double radius = 56;

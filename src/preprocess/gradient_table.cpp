@@ -14,17 +14,6 @@
 namespace dasray {
 namespace {
 
-// Eq. 10 on the raw grid, one-sided where a neighbour falls outside.
-template <class T>
-Vec3f central_difference(const GridView<T>& g, int i, int j, int k) {
-  auto diff = [](float hi, float lo, int span) { return span > 0 ? (hi - lo) / float(span) : 0.0f; };
-  const int i0 = std::max(i - 1, 0), i1 = std::min(i + 1, g.nx - 1);
-  const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, g.ny - 1);
-  const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, g.nz - 1);
-  return {diff(g.at(i1, j, k), g.at(i0, j, k), i1 - i0), diff(g.at(i, j1, k), g.at(i, j0, k), j1 - j0),
-          diff(g.at(i, j, k1), g.at(i, j, k0), k1 - k0)};
-}
-
 // Round half away from zero; |x| <= 32767 by the choice of scale. (std::lround is a libm
 // call and dominated the table build.)
 inline std::int16_t quantize(float x) { return static_cast<std::int16_t>(x + (x >= 0 ? 0.5f : -0.5f)); }
@@ -58,15 +47,33 @@ GradientTable::GradientTable(const Volume& volume)
     count_ = voxels * 3;
     grad_.reset(allocate_table(count_));
     if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(count_ * 2 >> 20) + " MiB failed");
+    // One row at a time, with the neighbour rows and their spans fixed per row, so the inner
+    // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
+    // as voxel_gradient(): eq. 10's (hi - lo) / span, with span 2 inside and 1 at a face.
     tbb::parallel_for(0, nz_, [&](int k) {
+      const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, nz_ - 1);
+      const float inv_dz = k1 > k0 ? 1.0f / float(k1 - k0) : 0.0f;
       for (int j = 0; j < ny_; ++j) {
-        for (int i = 0; i < nx_; ++i) {
-          const Vec3f g = central_difference(grid, i, j, k);
-          std::int16_t* out = &grad_[3 * (std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k))];
-          out[0] = quantize(g.x * inv);
-          out[1] = quantize(g.y * inv);
-          out[2] = quantize(g.z * inv);
+        const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, ny_ - 1);
+        const float inv_dy = j1 > j0 ? 1.0f / float(j1 - j0) : 0.0f;
+        const T* row = &grid.voxels[grid.stride_y * j + grid.stride_z * k];
+        const T* ym = &grid.voxels[grid.stride_y * j0 + grid.stride_z * k];
+        const T* yp = &grid.voxels[grid.stride_y * j1 + grid.stride_z * k];
+        const T* zm = &grid.voxels[grid.stride_y * j + grid.stride_z * k0];
+        const T* zp = &grid.voxels[grid.stride_y * j + grid.stride_z * k1];
+        std::int16_t* out = &grad_[3 * (std::size_t(nx_) * (j + std::size_t(ny_) * k))];
+        const auto store = [&](int i, float gx) {
+          out[3 * i + 0] = quantize(gx * inv);
+          out[3 * i + 1] = quantize((float(yp[i]) - float(ym[i])) * inv_dy * inv);
+          out[3 * i + 2] = quantize((float(zp[i]) - float(zm[i])) * inv_dz * inv);
+        };
+        if (nx_ == 1) {
+          store(0, 0.0f);
+          continue;
         }
+        store(0, float(row[1]) - float(row[0]));
+        for (int i = 1; i < nx_ - 1; ++i) store(i, (float(row[i + 1]) - float(row[i - 1])) * 0.5f);
+        store(nx_ - 1, float(row[nx_ - 1]) - float(row[nx_ - 2]));
       }
     });
   });
