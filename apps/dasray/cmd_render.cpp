@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "clip_options.h"
 #include "commands.h"
 #include "dasray/error.h"
 #include "dasray/image.h"
@@ -30,6 +31,7 @@ struct RenderOptions {
   std::string output = "dasray.png";
   std::string float_output;
   std::string view;  // --view preset; empty: --azimuth/--elevation alone
+  std::string crop, clip;  // --crop / --clip comma lists; empty: none
   double isovalue = NAN;
   bool no_jitter = false, no_early_termination = false, no_shading = false;
   bool stats = false, json = false;
@@ -103,6 +105,8 @@ int run_render(RenderOptions& o) {
   p.shading.enabled = !o.no_shading;
   p.isovalue = o.isovalue;
   if (!o.view.empty()) apply_view(o.view, p.camera);
+  if (!o.crop.empty()) p.crop = parse_crop(o.crop);
+  if (!o.clip.empty()) p.clip = parse_clip(o.clip);
 
   const auto load_start = std::chrono::steady_clock::now();
   const Volume volume = o.source.load();
@@ -169,6 +173,8 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(-90.0, 90.0));
   cmd->add_option("--zoom", o->params.camera.zoom, "Magnification (> 0)")->check(CLI::PositiveNumber);
   cmd->add_flag("--ortho", o->params.camera.orthographic, "Orthographic projection");
+  cmd->add_option("--crop", o->crop, "Crop box x0,x1,y0,y1,z0,z1: voxel index ranges kept, inclusive");
+  cmd->add_option("--clip", o->clip, "Clip plane nx,ny,nz,d in world (LPS) mm: keeps the side n.p <= d");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
   cmd->add_option("--step", o->params.step_voxels, "Step in voxels (smallest spacing)")->check(CLI::Range(0.001, 64.0));
   cmd->add_option("--threads", o->params.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));

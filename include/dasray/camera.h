@@ -30,6 +30,9 @@ struct CameraParams {
   Vec3 up{0, 0, 1};  // superior in LPS
   bool orthographic = false;
   double fov_deg = 30;  // vertical field of view, perspective only
+  // Pan: moves the eye (and so the point looked at) along the image's right and up axes, in
+  // units of the fitted bounding-sphere radius (0.5 shifts the volume half a radius left/down).
+  double pan_x = 0, pan_y = 0;
 };
 
 class Camera {

@@ -1,8 +1,10 @@
 #pragma once
 // The one-call renderer: volume + transfer function + parameters -> image + counters.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "dasray/camera.h"
@@ -43,6 +45,20 @@ struct Shading {
   float ambient = 0.25f, diffuse = 0.70f, specular = 0.30f, shininess = 24.0f;
 };
 
+// A crop box in voxel indices, inclusive at both ends: x0..x1 keeps the voxels whose centres
+// have index x0 to x1 (the box [x0 - 0.5, x1 + 0.5], so cropping 0..n/2-1 keeps exactly half of an
+// n-voxel axis). Rays are cut to the box; voxels outside are never sampled.
+struct CropBox {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;
+};
+
+// A clip plane in world (patient LPS) mm. The renderer keeps the half-space n . p <= d and
+// removes the other side, so the normal points towards what is cut away.
+struct ClipPlane {
+  Vec3 normal{1, 0, 0};
+  double d = 0;
+};
+
 struct RenderParams {
   RenderMode mode = RenderMode::fixed;
   Filter filter = Filter::trilinear;
@@ -63,6 +79,12 @@ struct RenderParams {
   // Eq. 15–19: a weight on each sample's opacity by its depth past the volume entry point.
   DistanceParams distance;
   int threads = 0;  // 0: all cores
+  std::optional<CropBox> crop;   // none: the whole volume
+  std::optional<ClipPlane> clip; // none: no plane
+  // Checked once per 16x16 tile: when it reads true, the remaining tiles are skipped and the
+  // result comes back early with stats.cancelled set (its image is partly drawn: do not show
+  // it). An interactive caller sets it when a newer request makes this render stale.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Time per stage, in milliseconds of wall time. sampling and drawing are summed over the
@@ -79,6 +101,7 @@ struct RenderStats {
   std::int64_t bisection_iterations = 0;  // field evaluations spent refining isosurface hits
   int threads = 0;
   double isovalue = 0;  // the T the iso and DAS modes used
+  bool cancelled = false;  // RenderParams::cancel stopped the render before every tile was drawn
   StageTimes times;
   double samples_per_ray() const { return rays ? double(samples) / double(rays) : 0.0; }
 };

@@ -68,6 +68,9 @@ Camera::Camera(const CameraParams& params, Vec3 center, double radius, int width
     half_height_ = std::tan(half_fov) / params.zoom;
   }
   half_width_ = half_height_ * aspect;
+  if (!std::isfinite(params.pan_x) || !std::isfinite(params.pan_y))
+    throw Error(ErrorKind::argument, "camera pan: expected finite numbers");
+  eye_ = eye_ + (right_ * params.pan_x + up_ * params.pan_y) * radius;
 }
 
 Camera Camera::fit(const CameraParams& params, const Volume& volume, int width, int height) {

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "dasray/gradient_table.h"
 #include "march.h"
 #include "march_das.h"
+#include "ray_clip.h"
 
 namespace dasray {
 namespace {
@@ -39,6 +41,7 @@ void validate(const RenderParams& p) {
   if (p.iso_refine_iterations < 0 || p.iso_refine_iterations > 64)
     bad("iso refinement iterations: expected 0..64");
   validate_distance_params(p.distance);
+  validate_clip(p);
   const DasParams& d = p.das;
   if (!(d.d1 > 0 && d.d2 >= d.d1 && d.d2 <= 64))
     bad("DAS steps D1 " + std::to_string(d.d1) + ", D2 " + std::to_string(d.d2) + ": expected 0 < D1 <= D2 <= 64 voxels");
@@ -108,8 +111,11 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   const int threads = p.threads > 0 ? p.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::enumerable_thread_specific<RayCounters> per_thread;
   TickCalibration calibration;
+  const RayClip clip(p);
+  std::atomic<bool> cancelled{false};
 
   auto render_tile = [&](int tile) {
+    if (p.cancel && p.cancel->load(std::memory_order_relaxed)) return cancelled.store(true);
     RayCounters& counters = per_thread.local();
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     for (int py = y0; py < std::min(y0 + kTile, p.height); ++py) {
@@ -121,7 +127,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
         const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
         const bool hit = intersect_box(index_ray, box, &t_enter, &t_exit);
         counters.sampling_ticks += stage_ticks() - setup;
-        if (!hit) continue;
+        if (!hit || !clip.narrow(ray, world_ray, &t_enter, &t_exit)) continue;
         ++counters.rays;
         const float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
         const Vec3 view = world_ray.direction;
@@ -167,6 +173,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   stats.pixels = std::int64_t(p.width) * p.height;
   stats.threads = threads;
   stats.isovalue = ctx.isovalue;
+  stats.cancelled = cancelled.load();
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
   for (const RayCounters& c : per_thread) {
     stats.rays += c.rays;
