@@ -56,10 +56,33 @@ target_include_directories(dasray SYSTEM PRIVATE ${NIFTI_INCLUDE_DIR})
 target_link_libraries(dasray PRIVATE gdcmMSFF ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} LibArchive::LibArchive
   tinyxml2::tinyxml2)
 
+# dasray serve (issue 8): Boost.Beast (header-only in Boost 1.74) for HTTP + WebSocket,
+# libjpeg-turbo for moving frames, and the page under web/ compiled into the binary.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(TURBOJPEG_INCLUDE_DIR turbojpeg.h REQUIRED)
+find_library(TURBOJPEG_LIBRARY turbojpeg REQUIRED)
+file(GLOB dasray_web_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/web
+  web/*.html web/*.js web/*.css)
+string(REPLACE ";" "," dasray_web_list "${dasray_web_files}")
+set(dasray_web_paths ${dasray_web_files})
+list(TRANSFORM dasray_web_paths PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/web "-DFILES=${dasray_web_list}"
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${dasray_web_paths} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding web/ into dasray serve" VERBATIM)
+file(GLOB dasray_serve_sources CONFIGURE_DEPENDS apps/dasray/serve/*.cpp)
+add_library(dasray_serve STATIC ${dasray_serve_sources} ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
+target_include_directories(dasray_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray/serve
+  PRIVATE ${TURBOJPEG_INCLUDE_DIR})
+target_link_libraries(dasray_serve PUBLIC dasray Boost::headers Threads::Threads nlohmann_json::nlohmann_json
+  PRIVATE ${TURBOJPEG_LIBRARY} PNG::PNG dasray_warnings)
+
 file(GLOB dasray_cli_sources CONFIGURE_DEPENDS apps/dasray/*.cpp)
 add_executable(dasray_cli ${dasray_cli_sources})
 set_target_properties(dasray_cli PROPERTIES OUTPUT_NAME dasray)
-target_link_libraries(dasray_cli PRIVATE dasray CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
+target_link_libraries(dasray_cli PRIVATE dasray dasray_serve CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
 
 if(DASRAY_BUILD_TESTS)
   enable_testing()

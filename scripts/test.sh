@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/install-e2e-deps.sh
 bash scripts/build.sh
 ctest --preset release "$@"

@@ -13,6 +13,9 @@ function(dasray_add_test name)
     DASRAY_SHARED_DATA="${DASRAY_SHARED_DATA}"
     DASRAY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     DASRAY_CLI="$<TARGET_FILE:dasray_cli>")
+  if(name MATCHES "^serve_")
+    target_link_libraries(${name} PRIVATE dasray_serve)
+  endif()
   add_dependencies(${name} dasray_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -22,3 +25,15 @@ foreach(file ${test_files})
   get_filename_component(name ${file} NAME_WE)
   dasray_add_test(${name})
 endforeach()
+
+# dasray serve, end to end (tests/e2e): node runs them; each exits 77 (skipped, with the reason
+# printed) when chromium or the npm packages (npm ci in tests/e2e) are missing.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  foreach(e2e viewer server_robustness)
+    add_test(NAME e2e_${e2e}
+      COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${e2e}.test.mjs
+        --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)
+    set_tests_properties(e2e_${e2e} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+  endforeach()
+endif()

@@ -1,0 +1,64 @@
+// dasray serve: the interactive viewer. Loads the scan once, then serves the page and streams
+// frames over a WebSocket (apps/dasray/serve/).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "dasray/error.h"
+#include "serve/http_server.h"
+#include "serve/server_context.h"
+#include "volume_source.h"
+
+namespace dasray::cli {
+namespace {
+
+struct ServeOptions {
+  VolumeSource source;
+  std::string root;
+  std::string host = "127.0.0.1";
+  unsigned short port = 8080;
+};
+
+int run_serve(const ServeOptions& o) {
+  serve::ServerOptions options;
+  options.host = o.host;
+  options.port = o.port;
+  if (!o.root.empty()) {
+    if (!std::filesystem::is_directory(o.root))
+      throw Error(ErrorKind::argument, "--root '" + o.root + "': not a folder");
+    options.root = std::filesystem::path(o.root);
+  }
+  if (serve::needs_token(o.host)) options.token = serve::random_token();
+  serve::ServerContext ctx(options);
+  if (!o.source.input.empty() || !o.source.phantom.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    Volume volume = o.source.load();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    auto scan = serve::prepare_scan(std::move(volume), o.source.describe(), ctx.store().next_id(), ms);
+    std::fprintf(stderr, "dasray serve: %s loaded in %.0f ms, prepared in %.0f ms\n", scan->name.c_str(),
+                 scan->load_ms, scan->preprocess_ms);
+    ctx.store().set(std::move(scan));
+  } else if (!options.root) {
+    throw Error(ErrorKind::argument, "give a scan (FILE, DIR or --phantom NAME), or --root DIR to pick one in the page");
+  }
+  serve::run_server(ctx);
+  return 0;
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "serve",
+      "Serve an interactive viewer in the browser (orbit, presets, window/level, progressive refinement). "
+      "Binds 127.0.0.1 by default; any other address requires the random token printed in the URL.");
+  o->source.add_options(*cmd);
+  cmd->add_option("--root", o->root, "Folder whose scans the page's file picker lists (nothing outside it)");
+  cmd->add_option("--host", o->host, "Address to bind (127.0.0.1; others need the printed token)");
+  cmd->add_option("--port", o->port, "TCP port (0 picks a free one; the URL printed says which)");
+  cmd->callback([o, &action] { action = [o] { return run_serve(*o); }; });
+}
+
+}  // namespace dasray::cli

@@ -1,0 +1,122 @@
+#include "http_routes.h"
+
+#include <nlohmann/json.hpp>
+
+#include "assets.h"
+#include "dasray/error.h"
+#include "dasray/transfer_function.h"
+#include "path_safety.h"
+#include "protocol.h"
+#include "server_context.h"
+
+namespace dasray::serve {
+namespace {
+
+using nlohmann::json;
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::string decode(std::string_view s, bool plus_is_space) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex_value(s[i + 1]) >= 0 &&
+        hex_value(s[i + 2]) >= 0) {
+      out.push_back(static_cast<char>(hex_value(s[i + 1]) * 16 + hex_value(s[i + 2])));
+      i += 2;
+    } else {
+      out.push_back(plus_is_space && s[i] == '+' ? ' ' : s[i]);
+    }
+  }
+  return out;
+}
+
+Reply json_reply(int status, const json& body) { return {status, "application/json", body.dump()}; }
+Reply refuse(int status, const std::string& message) { return json_reply(status, {{"error", message}}); }
+
+json presets_json(const Volume& volume) {
+  json list = json::array();
+  for (const std::string& name : preset_names()) {
+    const TransferFunction tf = make_preset(name, volume);
+    json points = json::array();
+    for (const TfPoint& p : tf.points()) points.push_back({p.value, p.color.r, p.color.g, p.color.b, p.color.a});
+    list.push_back({{"name", name}, {"lo", tf.value_lo()}, {"hi", tf.value_hi()}, {"points", points}});
+  }
+  return list;
+}
+
+Reply info(ServerContext& ctx) {
+  const auto scan = ctx.store().current();
+  json j = {{"scan", scan ? scan_info(*scan) : json(nullptr)},
+            {"presets", scan ? presets_json(scan->volume) : json::array()},
+            {"modes", {"das", "das-iso", "fixed", "mip"}},
+            {"distances", {"none", "step", "f1", "f2", "f3", "f4"}},
+            {"max_side", kMaxSide},
+            {"file_picker", ctx.options().root.has_value()}};
+  j.update(ctx.load_state());
+  return json_reply(200, j);
+}
+
+Reply scans(ServerContext& ctx) {
+  if (!ctx.options().root) return refuse(404, "no --root was given: the file picker is off");
+  json list = json::array();
+  for (const ScanEntry& e : list_scans(*ctx.options().root))
+    list.push_back({{"path", e.path}, {"kind", e.kind}, {"bytes", e.bytes}});
+  return json_reply(200, {{"scans", list}});
+}
+
+}  // namespace
+
+Target parse_target(std::string_view target) {
+  Target t;
+  const std::size_t q = target.find('?');
+  t.path = decode(target.substr(0, q), false);
+  if (q == std::string_view::npos) return t;
+  std::string_view rest = target.substr(q + 1);
+  while (!rest.empty()) {
+    const std::size_t amp = rest.find('&');
+    const std::string_view pair = rest.substr(0, amp);
+    const std::size_t eq = pair.find('=');
+    if (!pair.empty())
+      t.query[decode(pair.substr(0, eq), true)] = eq == std::string_view::npos ? "" : decode(pair.substr(eq + 1), true);
+    if (amp == std::string_view::npos) break;
+    rest = rest.substr(amp + 1);
+  }
+  return t;
+}
+
+bool token_ok(const Target& target, const std::string& required_token) {
+  if (required_token.empty()) return true;
+  const auto it = target.query.find("token");
+  if (it == target.query.end() || it->second.size() != required_token.size()) return false;
+  unsigned diff = 0;  // compare every byte: no early exit to time
+  for (std::size_t i = 0; i < required_token.size(); ++i) diff |= unsigned(it->second[i] ^ required_token[i]);
+  return diff == 0;
+}
+
+Reply route(const std::string& method, const Target& target, ServerContext& ctx) {
+  if (!token_ok(target, ctx.options().token))
+    return refuse(403, "missing or wrong access token: open the URL the server printed (it ends in ?token=...)");
+  if (method != "GET" && method != "HEAD") return refuse(405, "only GET is served");
+  try {
+    if (target.path == "/api/info") return info(ctx);
+    if (target.path == "/api/scans") return scans(ctx);
+    if (target.path == "/api/open") {
+      const auto it = target.query.find("path");
+      if (it == target.query.end()) return refuse(400, "/api/open needs ?path=");
+      ctx.open(it->second);
+      return json_reply(202, {{"loading", it->second}});
+    }
+  } catch (const Error& e) {
+    return refuse(400, e.what());
+  }
+  const Asset* asset = find_asset(target.path == "/" ? "/index.html" : target.path);
+  if (!asset) return refuse(404, "no such page: " + target.path);
+  return {200, std::string(asset->content_type), std::string(asset->bytes)};
+}
+
+}  // namespace dasray::serve

@@ -1,0 +1,276 @@
+#include "http_server.h"
+
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <memory>
+
+#include "dasray/error.h"
+#include "frame_renderer.h"
+#include "http_routes.h"
+#include "protocol.h"
+
+namespace dasray::serve {
+namespace {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using Clock = std::chrono::steady_clock;
+
+// A WebSocket client: reads view messages, queues one render at a time for it, and writes
+// frames back. At most one frame waits to be written: a newer one replaces it.
+class WsSession : public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(tcp::socket&& socket, ServerContext& ctx) : ws_(std::move(socket)), ctx_(ctx), id_(ctx.next_client()) {}
+  ~WsSession() { ctx_.queue().forget(id_); }
+
+  void run(http::request<http::string_body> request) {
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.read_message_max(kMaxMessageBytes);
+    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
+      if (!ec) self->read();
+    });
+  }
+
+ private:
+  struct Outgoing {
+    std::shared_ptr<const std::string> data;
+    bool binary;
+  };
+
+  void read() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec) {  // closed, reset, or a message over the size limit: drop the client
+      ctx_.queue().forget(id_);
+      return;
+    }
+    const std::string text = beast::buffers_to_string(buffer_.data());
+    buffer_.consume(buffer_.size());
+    handle(text);
+    read();
+  }
+
+  void handle(const std::string& text) {
+    std::int64_t seq = -1;
+    try {
+      const ClientMessage m = parse_client_message(text);
+      if (m.type == "open") {
+        ctx_.open(m.open.path);
+        send(nlohmann::json{{"type", "opening"}, {"path", m.open.path}}.dump(), false);
+        return;
+      }
+      seq = m.view.seq;
+      queue_render(m.view);
+    } catch (const Error& e) {
+      send(error_message(seq, e.what()), false);
+    }
+  }
+
+  void queue_render(const ViewRequest& view) {
+    const auto received = Clock::now();
+    std::weak_ptr<WsSession> weak = weak_from_this();
+    auto scale = scale_;
+    ctx_.queue().submit(id_, [this_ctx = &ctx_, weak, scale, view, received](const std::atomic<bool>& cancel) {
+      if (weak.expired()) return;
+      const auto scan = this_ctx->store().current();
+      if (!scan) return;
+      const double queue_ms = std::chrono::duration<double, std::milli>(Clock::now() - received).count();
+      std::string message;
+      bool binary = true;
+      try {
+        std::optional<std::string> frame = render_frame(*scan, view, *scale, cancel, queue_ms);
+        if (!frame) return;  // cancelled by a newer request
+        message = std::move(*frame);
+      } catch (const Error& e) {
+        message = error_message(view.seq, e.what());
+        binary = false;
+      }
+      if (auto self = weak.lock()) {
+        auto data = std::make_shared<const std::string>(std::move(message));
+        net::post(self->ws_.get_executor(), [self, data, binary] { self->send_shared(data, binary); });
+      }
+    });
+  }
+
+  void send(std::string text, bool binary) { send_shared(std::make_shared<const std::string>(std::move(text)), binary); }
+
+  void send_shared(std::shared_ptr<const std::string> data, bool binary) {
+    // The message being written is queue_.front(); replace a waiting frame, never that one.
+    if (binary) {
+      for (std::size_t i = writing_ ? 1 : 0; i < queue_.size(); ++i)
+        if (queue_[i].binary) {
+          queue_[i].data = std::move(data);
+          return;
+        }
+    } else if (queue_.size() > 32) {
+      return;  // a client that never reads: stop queueing error texts for it
+    }
+    queue_.push_back({std::move(data), binary});
+    if (!writing_) write();
+  }
+
+  void write() {
+    writing_ = true;
+    ws_.binary(queue_.front().binary);
+    ws_.async_write(net::buffer(*queue_.front().data),
+                    [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_write(ec); });
+  }
+
+  void on_write(beast::error_code ec) {
+    writing_ = false;
+    if (ec) {
+      ctx_.queue().forget(id_);
+      queue_.clear();
+      return;
+    }
+    queue_.pop_front();
+    if (!queue_.empty()) write();
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  beast::flat_buffer buffer_;
+  ServerContext& ctx_;
+  ClientId id_;
+  std::shared_ptr<MovingScale> scale_ = std::make_shared<MovingScale>();
+  std::deque<Outgoing> queue_;
+  bool writing_ = false;
+};
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, ServerContext& ctx) : stream_(std::move(socket)), ctx_(ctx) {}
+  void run() { read(); }
+
+ private:
+  void read() {
+    parser_.emplace();
+    parser_->body_limit(64 * 1024);
+    parser_->header_limit(16 * 1024);
+    stream_.expires_after(std::chrono::seconds(60));
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec == http::error::end_of_stream) return close();
+    if (ec) {
+      if (ec != beast::error::timeout && ec != net::error::operation_aborted) reply_error(400, "bad request");
+      return;
+    }
+    http::request<http::string_body> request = parser_->release();
+    const Target target = parse_target(std::string_view(request.target().data(), request.target().size()));
+    if (websocket::is_upgrade(request) && target.path == "/ws") {
+      if (!token_ok(target, ctx_.options().token)) return reply_error(403, "missing or wrong access token");
+      stream_.expires_never();
+      std::make_shared<WsSession>(stream_.release_socket(), ctx_)->run(std::move(request));
+      return;
+    }
+    const Reply reply = route(std::string(request.method_string()), target, ctx_);
+    auto response = std::make_shared<http::response<http::string_body>>(http::status(reply.status), request.version());
+    response->set(http::field::server, "dasray");
+    response->set(http::field::content_type, reply.content_type);
+    response->set(http::field::cache_control, "no-store");
+    response->keep_alive(request.keep_alive());
+    if (request.method() != http::verb::head) response->body() = reply.body;
+    response->prepare_payload();
+    write(response);
+  }
+
+  void reply_error(int status, const std::string& message) {
+    auto response = std::make_shared<http::response<http::string_body>>(http::status(status), 11);
+    response->set(http::field::content_type, "application/json");
+    response->body() = nlohmann::json{{"error", message}}.dump();
+    response->keep_alive(false);
+    response->prepare_payload();
+    write(response);
+  }
+
+  void write(std::shared_ptr<http::response<http::string_body>> response) {
+    http::async_write(stream_, *response, [self = shared_from_this(), response](beast::error_code ec, std::size_t) {
+      if (ec || !response->keep_alive()) return self->close();
+      self->read();
+    });
+  }
+
+  void close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  ServerContext& ctx_;
+};
+
+class Listener : public std::enable_shared_from_this<Listener> {
+ public:
+  Listener(net::io_context& ioc, tcp::endpoint endpoint, ServerContext& ctx) : ioc_(ioc), acceptor_(ioc), ctx_(ctx) {
+    beast::error_code ec;
+    acceptor_.open(endpoint.protocol(), ec);
+    if (!ec) acceptor_.set_option(net::socket_base::reuse_address(true), ec);
+    if (!ec) acceptor_.bind(endpoint, ec);
+    if (!ec) acceptor_.listen(net::socket_base::max_listen_connections, ec);
+    if (ec)
+      throw Error(ErrorKind::io, "cannot listen on " + endpoint.address().to_string() + ":" +
+                                     std::to_string(endpoint.port()) + ": " + ec.message());
+  }
+  unsigned short port() const { return acceptor_.local_endpoint().port(); }
+  void accept() {
+    acceptor_.async_accept(net::make_strand(ioc_), [self = shared_from_this()](beast::error_code ec, tcp::socket s) {
+      if (ec == net::error::operation_aborted) return;
+      if (!ec) std::make_shared<HttpSession>(std::move(s), self->ctx_)->run();
+      self->accept();
+    });
+  }
+  void close() {
+    beast::error_code ec;
+    acceptor_.close(ec);
+  }
+
+ private:
+  net::io_context& ioc_;
+  tcp::acceptor acceptor_;
+  ServerContext& ctx_;
+};
+
+}  // namespace
+
+void run_server(ServerContext& ctx) {
+  net::io_context ioc(1);
+  beast::error_code ec;
+  const net::ip::address address = net::ip::make_address(ctx.options().host == "localhost" ? "127.0.0.1" : ctx.options().host, ec);
+  if (ec) throw Error(ErrorKind::argument, "--host '" + ctx.options().host + "': not an IP address");
+  auto listener = std::make_shared<Listener>(ioc, tcp::endpoint(address, ctx.options().port), ctx);
+  listener->accept();
+
+  net::signal_set signals(ioc, SIGINT, SIGTERM);
+  signals.async_wait([&](beast::error_code, int signal) {
+    std::fprintf(stderr, "dasray serve: signal %d, shutting down\n", signal);
+    listener->close();
+    ctx.stop();
+    ioc.stop();
+  });
+
+  const std::string host = address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
+  std::string url = "http://" + host + ":" + std::to_string(listener->port()) + "/";
+  if (!ctx.options().token.empty()) url += "?token=" + ctx.options().token;
+  std::printf("dasray serve: %s\n", url.c_str());
+  std::fflush(stdout);
+  ioc.run();
+  ctx.stop();
+}
+
+}  // namespace dasray::serve

@@ -1,0 +1,246 @@
+#include "protocol.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dasray/distance_function.h"
+#include "dasray/error.h"
+
+namespace dasray::serve {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& why) { throw Error(ErrorKind::argument, why); }
+
+double number(const json& j, const char* key, double fallback, double lo, double hi) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  if (!it->is_number()) bad(std::string("'") + key + "': expected a number");
+  const double v = it->get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi)
+    bad(std::string("'") + key + "' " + std::to_string(v) + ": expected " + std::to_string(lo) + " to " +
+        std::to_string(hi));
+  return v;
+}
+
+std::optional<double> optional_number(const json& j, const char* key, double lo, double hi) {
+  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  return number(j, key, 0, lo, hi);
+}
+
+bool boolean(const json& j, const char* key, bool fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  if (!it->is_boolean()) bad(std::string("'") + key + "': expected true or false");
+  return it->get<bool>();
+}
+
+std::string text(const json& j, const char* key, const std::string& fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  if (!it->is_string()) bad(std::string("'") + key + "': expected a string");
+  return it->get<std::string>();
+}
+
+// Absurd sizes are clamped, not refused: a browser window can be anything.
+int side(const json& j, const char* key, int fallback) {
+  const double v = number(j, key, fallback, -1e308, 1e308);
+  return static_cast<int>(std::clamp(std::round(v), double(kMinSide), double(kMaxSide)));
+}
+
+std::vector<double> numbers(const json& j, const char* key, std::size_t count) {
+  const json& a = j[key];
+  if (!a.is_array() || a.size() != count)
+    bad(std::string("'") + key + "': expected an array of " + std::to_string(count) + " numbers or null");
+  std::vector<double> v;
+  for (const json& x : a) {
+    if (!x.is_number() || !std::isfinite(x.get<double>())) bad(std::string("'") + key + "': expected finite numbers");
+    v.push_back(x.get<double>());
+  }
+  return v;
+}
+
+void one_of(const std::string& value, const std::vector<std::string>& allowed, const char* what) {
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  bad(std::string("unknown ") + what + " '" + value + "': expected one of " + list);
+}
+
+CameraParams parse_camera(const json& j) {
+  CameraParams c;
+  if (!j.contains("camera") || j["camera"].is_null()) return c;
+  const json& cam = j["camera"];
+  if (!cam.is_object()) bad("'camera': expected an object");
+  c.azimuth_deg = number(cam, "azimuth", 0, -1e6, 1e6);
+  c.elevation_deg = number(cam, "elevation", 0, -90, 90);
+  c.zoom = number(cam, "zoom", 1, 0.05, 50);
+  c.orthographic = boolean(cam, "ortho", false);
+  if (cam.contains("pan") && !cam["pan"].is_null()) {
+    const std::vector<double> pan = numbers(cam, "pan", 2);
+    c.pan_x = std::clamp(pan[0], -10.0, 10.0);
+    c.pan_y = std::clamp(pan[1], -10.0, 10.0);
+  }
+  return c;
+}
+
+std::vector<TfPoint> parse_tf(const json& j) {
+  std::vector<TfPoint> points;
+  if (!j.contains("tf") || j["tf"].is_null()) return points;
+  const json& a = j["tf"];
+  if (!a.is_array() || a.size() > kMaxTfPoints)
+    bad("'tf': expected an array of at most " + std::to_string(kMaxTfPoints) + " [value, r, g, b, opacity] points");
+  for (const json& p : a) {
+    if (!p.is_array() || p.size() != 5) bad("'tf': each point is [value, r, g, b, opacity]");
+    double v[5];
+    for (int i = 0; i < 5; ++i) {
+      if (!p[i].is_number() || !std::isfinite(p[i].get<double>())) bad("'tf': expected finite numbers");
+      v[i] = p[i].get<double>();
+      if (i > 0 && (v[i] < 0 || v[i] > 1)) bad("'tf': colour and opacity must be in [0, 1]");
+    }
+    points.push_back({v[0], {float(v[1]), float(v[2]), float(v[3]), float(v[4])}});
+  }
+  std::stable_sort(points.begin(), points.end(), [](const TfPoint& a, const TfPoint& b) { return a.value < b.value; });
+  return points;
+}
+
+ViewRequest parse_view(const json& j) {
+  ViewRequest v;
+  v.seq = static_cast<std::int64_t>(number(j, "seq", 0, 0, 9e15));
+  v.moving = boolean(j, "moving", false);
+  v.width = side(j, "width", 512);
+  v.height = side(j, "height", 512);
+  v.camera = parse_camera(j);
+  v.mode = text(j, "mode", "das");
+  one_of(v.mode, {"das", "das-iso", "fixed", "mip"}, "mode");
+  v.preset = text(j, "preset", "");
+  if (!v.preset.empty()) {
+    std::vector<std::string> presets = preset_names();
+    presets.push_back("window");
+    one_of(v.preset, presets, "preset");
+  }
+  v.window = optional_number(j, "window", 1e-3, 1e6);
+  v.level = optional_number(j, "level", -1e6, 1e6);
+  v.tf = parse_tf(j);
+  v.isovalue = optional_number(j, "iso", -1e9, 1e9);
+  v.d1 = static_cast<float>(number(j, "d1", 0.25, 0.01, 64));
+  v.d2 = static_cast<float>(number(j, "d2", 2.0, 0.01, 64));
+  if (v.d2 < v.d1) bad("'d2' must be at least 'd1'");
+  v.step = number(j, "step", 0.5, 0.05, 8);
+  v.distance = text(j, "distance", "none");
+  one_of(v.distance, {"none", "step", "f1", "f2", "f3", "f4"}, "distance function");
+  if (j.contains("crop") && !j["crop"].is_null()) {
+    const std::vector<double> c = numbers(j, "crop", 6);
+    v.crop = CropBox{c[0], c[1], c[2], c[3], c[4], c[5]};
+    if (c[0] > c[1] || c[2] > c[3] || c[4] > c[5]) bad("'crop': expected x0 <= x1, y0 <= y1, z0 <= z1");
+  }
+  if (j.contains("clip") && !j["clip"].is_null()) {
+    const std::vector<double> c = numbers(j, "clip", 4);
+    if (c[0] == 0 && c[1] == 0 && c[2] == 0) bad("'clip': the normal must not be zero");
+    v.clip = ClipPlane{{c[0], c[1], c[2]}, c[3]};
+  }
+  return v;
+}
+
+}  // namespace
+
+ClientMessage parse_client_message(const std::string& message) {
+  if (message.size() > kMaxMessageBytes) bad("message of " + std::to_string(message.size()) + " bytes: too long");
+  const json j = json::parse(message, nullptr, false);
+  if (j.is_discarded()) bad("malformed JSON");
+  if (!j.is_object()) bad("expected a JSON object");
+  ClientMessage m;
+  m.type = text(j, "type", "");
+  if (m.type == "view") {
+    m.view = parse_view(j);
+  } else if (m.type == "open") {
+    m.open.path = text(j, "path", "");
+    if (m.open.path.empty()) bad("'open' needs a 'path'");
+  } else {
+    bad("unknown message type '" + m.type + "': expected view or open");
+  }
+  return m;
+}
+
+RenderParams render_params_for(const ViewRequest& view) {
+  RenderParams p;
+  p.width = view.width;
+  p.height = view.height;
+  p.camera = view.camera;
+  p.mode = view.mode == "das"       ? RenderMode::das
+           : view.mode == "das-iso" ? RenderMode::das_iso
+           : view.mode == "mip"     ? RenderMode::mip
+                                    : RenderMode::fixed;
+  p.das.d1 = view.d1;
+  p.das.d2 = view.d2;
+  p.step_voxels = view.step;
+  p.distance.fn = parse_distance_function(view.distance);
+  if (view.isovalue) p.isovalue = *view.isovalue;
+  p.crop = view.crop;
+  p.clip = view.clip;
+  return p;
+}
+
+TransferFunction remap_to_window(const TransferFunction& tf, double level, double window) {
+  const double lo = tf.value_lo(), hi = tf.value_hi();
+  const double scale = hi > lo ? window / (hi - lo) : 1.0;
+  std::vector<TfPoint> points = tf.points();
+  for (TfPoint& p : points) p.value = level - window / 2 + (p.value - lo) * scale;
+  return TransferFunction(std::move(points), tf.name());
+}
+
+TransferFunction transfer_function_for(const ViewRequest& view, const Volume& volume,
+                                       const std::string& default_preset) {
+  if (!view.tf.empty()) return TransferFunction(view.tf, "custom");
+  const std::string name = view.preset.empty() ? default_preset : view.preset;
+  if (name == "window") {
+    const double w = view.window.value_or(volume.value_max() - volume.value_min() + 1);
+    return make_window(view.level.value_or((volume.value_max() + volume.value_min()) / 2), w);
+  }
+  const TransferFunction tf = make_preset(name, volume);
+  if (!view.window && !view.level) return tf;
+  return remap_to_window(tf, view.level.value_or((tf.value_lo() + tf.value_hi()) / 2),
+                         view.window.value_or(tf.value_hi() - tf.value_lo()));
+}
+
+nlohmann::json frame_header(const FrameInfo& f) {
+  const RenderStats& s = f.stats;
+  return {{"type", "frame"},
+          {"seq", f.seq},
+          {"moving", f.moving},
+          {"width", f.width},
+          {"height", f.height},
+          {"canvas_width", f.canvas_width},
+          {"canvas_height", f.canvas_height},
+          {"format", f.format},
+          {"scan_id", f.scan_id},
+          {"stats",
+           {{"rays", s.rays},
+            {"samples_per_ray", s.samples_per_ray()},
+            {"isovalue", s.isovalue},
+            {"threads", s.threads},
+            {"preprocess_ms", s.times.preprocess_ms},
+            {"sampling_ms", s.times.sampling_ms},
+            {"drawing_ms", s.times.drawing_ms},
+            {"render_ms", s.times.total_ms},
+            {"encode_ms", f.encode_ms},
+            {"queue_ms", f.queue_ms}}}};
+}
+
+std::string pack_frame(const nlohmann::json& header, const std::vector<std::uint8_t>& image) {
+  const std::string h = header.dump();
+  std::string out;
+  out.reserve(4 + h.size() + image.size());
+  const std::uint32_t n = static_cast<std::uint32_t>(h.size());
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((n >> (8 * i)) & 0xff));
+  out += h;
+  out.append(reinterpret_cast<const char*>(image.data()), image.size());
+  return out;
+}
+
+std::string error_message(std::int64_t seq, const std::string& message) {
+  return nlohmann::json{{"type", "error"}, {"seq", seq}, {"message", message}}.dump();
+}
+
+}  // namespace dasray::serve

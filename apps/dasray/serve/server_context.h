@@ -1,0 +1,58 @@
+#pragma once
+// What every connection shares: the options, the scan being viewed, the render worker and
+// the loader of the scan the file picker asks for.
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "render_queue.h"
+#include "scan_store.h"
+
+namespace dasray::serve {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  unsigned short port = 8080;
+  std::optional<std::filesystem::path> root;  // the file picker's folder
+  std::string token;                          // empty: no token required (loopback bind)
+};
+
+// Loopback addresses that need no token: the default 127.0.0.1 and ::1 (and "localhost").
+// Any other bind, 127.0.0.2 included, must present the token.
+bool needs_token(const std::string& host);
+// 32 hex digits from std::random_device.
+std::string random_token();
+
+class ServerContext {
+ public:
+  explicit ServerContext(ServerOptions options) : options_(std::move(options)) {}
+  ~ServerContext();  // joins the loader
+
+  const ServerOptions& options() const { return options_; }
+  ScanStore& store() { return store_; }
+  RenderQueue& queue() { return queue_; }
+  ClientId next_client() { return ++last_client_; }
+
+  // Starts loading `relative` (under --root) on the loader thread; throws Error(argument) when
+  // there is no --root, the path is refused, or a load is already running.
+  void open(const std::string& relative);
+  // {"loading": path or null, "load_error": message or null}
+  nlohmann::json load_state() const;
+  void stop() { queue_.stop(); }
+
+ private:
+  ServerOptions options_;
+  ScanStore store_;
+  RenderQueue queue_;
+  std::atomic<ClientId> last_client_{0};
+  mutable std::mutex load_mutex_;
+  std::string loading_, load_error_;
+  std::thread loader_;
+};
+
+}  // namespace dasray::serve

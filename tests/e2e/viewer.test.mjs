@@ -1,0 +1,123 @@
+// End to end in a real browser: Debian's chromium driven by playwright-core opens the page
+// served by `dasray serve --phantom shepp-logan`, and checks that the canvas shows the volume,
+// that dragging, a preset change and a window/level change each change the image, that a
+// resize re-renders at the new size, that "save PNG" downloads the still frame, and that the
+// view survives a reload through the URL. Screenshots of each step go to --out.
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { args, check, failed, need, needChromium, startServer, stopServer } from './lib.mjs';
+
+const opt = args();
+needChromium(opt.chromium);
+const playwright = await need('playwright-core');
+const chromium = playwright.chromium ?? playwright.default.chromium;
+
+const server = await startServer(opt.dasray, ['--phantom', 'shepp-logan', '--phantom-size', '128']);
+const browser = await chromium.launch({
+  executablePath: opt.chromium, headless: true,
+  args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+});
+let code = 1;
+try {
+  const page = await browser.newPage({ viewport: { width: 640, height: 480 }, acceptDownloads: true });
+  page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
+  await page.goto(server.url);
+
+  // Resolves with the canvas once a still frame newer than `after` is painted.
+  const stillAfter = async (after) => {
+    await page.waitForFunction((s) => window.dasray.painted.seq > s && !window.dasray.painted.moving, after,
+      { timeout: 60000 });
+    return page.evaluate(() => window.dasray.painted.seq);
+  };
+  // A 32x32 grey thumbnail of the canvas, to compare images.
+  const thumb = () => page.evaluate(() => {
+    const c = document.getElementById('view'), t = document.createElement('canvas');
+    t.width = t.height = 32;
+    const g = t.getContext('2d');
+    g.drawImage(c, 0, 0, 32, 32);
+    const d = g.getImageData(0, 0, 32, 32).data, out = [];
+    for (let i = 0; i < d.length; i += 4) out.push((d[i] + d[i + 1] + d[i + 2]) / 3);
+    return out;
+  });
+  const diff = (a, b) => a.reduce((s, x, i) => s + Math.abs(x - b[i]), 0) / a.length;
+  const shot = (name) => page.screenshot({ path: path.join(opt.out, `viewer-${name}.png`) });
+
+  let seq = await stillAfter(0);
+  const first = await thumb();
+  const lit = first.filter((v) => v > 10).length / first.length;
+  check(lit > 0.05, `the first still frame shows the volume (${(lit * 100).toFixed(0)}% of the canvas lit)`);
+  await shot('1-loaded');
+
+  // Left-drag orbits.
+  await page.mouse.move(320, 240);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; ++i) {
+    await page.mouse.move(320 + i * 12, 240 + i * 3);
+    await page.waitForTimeout(30);
+  }
+  // Hold the button until a moving frame has been painted.
+  await page.waitForFunction(() => window.dasray.frames.some((f) => f.moving), null, { timeout: 30000 }).catch(() => {});
+  await page.mouse.up();
+  seq = await stillAfter(seq);
+  const orbited = await thumb();
+  check(diff(first, orbited) > 0.5, `dragging changed the view (mean |diff| ${diff(first, orbited).toFixed(1)})`);
+  const sawMoving = await page.evaluate(() => window.dasray.frames.some((f) => f.moving));
+  check(sawMoving, 'reduced-resolution moving frames were shown while dragging');
+  const az = await page.evaluate(() => window.dasray.state.az);
+  check(Math.abs(az) > 10, `the azimuth followed the drag (${az.toFixed(1)} degrees)`);
+  await shot('2-orbited');
+
+  // Preset menu.
+  await page.selectOption('#preset', 'ct-soft');
+  seq = await stillAfter(seq);
+  const soft = await thumb();
+  check(diff(orbited, soft) > 0.5, `changing the preset changed the image (${diff(orbited, soft).toFixed(1)})`);
+  await shot('3-preset-ct-soft');
+
+  // Window/level fields.
+  await page.fill('#window', '300');
+  await page.fill('#level', '0');
+  await page.dispatchEvent('#level', 'change');
+  await page.waitForFunction(() => window.dasray.state.level === 0, null, { timeout: 10000 });
+  seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
+  const windowed = await thumb();
+  check(diff(soft, windowed) > 0.5, `changing window/level changed the image (${diff(soft, windowed).toFixed(1)})`);
+  const hash = await page.evaluate(() => location.hash);
+  check(/wl=300,0/.test(hash) && /preset=ct-soft/.test(hash), `the view state is in the URL (${hash})`);
+  await shot('4-window-level');
+
+  // Resize: the next still frame has the new canvas size.
+  await page.setViewportSize({ width: 800, height: 560 });
+  await page.waitForFunction(() => window.dasray.painted.width === 800 && !window.dasray.painted.moving, null,
+    { timeout: 60000 }).catch(() => {});
+  seq = await page.evaluate(() => window.dasray.painted.seq);
+  const size = await page.evaluate(() => [window.dasray.painted.width, window.dasray.painted.height]);
+  check(size[0] === 800 && size[1] === 560, `after a resize the still frame is 800x560 (got ${size.join('x')})`);
+  await shot('5-resized');
+
+  // Save PNG: the exact still frame.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
+  const saved = path.join(opt.out, 'viewer-saved.png');
+  await download.saveAs(saved);
+  const png = readFileSync(saved);
+  const isPng = png.subarray(1, 4).toString() === 'PNG';
+  check(isPng && png.readUInt32BE(16) === 800 && png.readUInt32BE(20) === 560,
+    `save PNG wrote an 800x560 PNG (${png.length} bytes)`);
+
+  // Reload: the URL brings the same view back.
+  await page.reload();
+  await stillAfter(0);
+  const state = await page.evaluate(() => window.dasray.state);
+  check(Math.abs(state.az - az) < 0.1 && state.preset === 'ct-soft' && state.window === 300,
+    'reloading the URL restores camera, preset and window');
+  await shot('6-reloaded');
+  code = failed() ? 1 : 0;
+} catch (e) {
+  console.log(`FAIL ${e.stack}`);
+} finally {
+  await browser.close();
+  const exit = await stopServer(server);
+  check(exit === 0, `the server exits cleanly on SIGTERM (code ${exit})`);
+  if (exit !== 0) code = 1;
+}
+process.exit(code);

@@ -1,0 +1,113 @@
+// The viewer's messages: malformed input refused with a reason, absurd sizes clamped, unknown
+// presets and modes refused, and a view turned into the render parameters it names.
+#include <gtest/gtest.h>
+
+#include "dasray/error.h"
+#include "dasray/phantom.h"
+#include "protocol.h"
+
+using namespace dasray;
+using namespace dasray::serve;
+
+namespace {
+
+std::string refusal(const std::string& text) {
+  try {
+    parse_client_message(text);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::argument);
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Protocol, ParsesAFullViewMessage) {
+  const ClientMessage m = parse_client_message(R"({"type":"view","seq":42,"moving":true,"width":640,"height":480,
+    "camera":{"azimuth":30,"elevation":-20,"zoom":1.5,"pan":[0.1,-0.2],"ortho":true},
+    "mode":"mip","preset":"ct-soft","window":400,"level":40,"iso":300,"d1":0.5,"d2":3,
+    "distance":"f2","crop":[0,10,0,20,0,30],"clip":[0,0,1,-5],"unknown":"ignored"})");
+  ASSERT_EQ(m.type, "view");
+  const ViewRequest& v = m.view;
+  EXPECT_EQ(v.seq, 42);
+  EXPECT_TRUE(v.moving);
+  EXPECT_EQ(v.width, 640);
+  EXPECT_EQ(v.height, 480);
+  EXPECT_EQ(v.camera.azimuth_deg, 30);
+  EXPECT_EQ(v.camera.elevation_deg, -20);
+  EXPECT_EQ(v.camera.pan_y, -0.2);
+  EXPECT_TRUE(v.camera.orthographic);
+  EXPECT_EQ(v.preset, "ct-soft");
+  EXPECT_EQ(*v.window, 400);
+  ASSERT_TRUE(v.crop && v.clip);
+  EXPECT_EQ(v.crop->z1, 30);
+  EXPECT_EQ(v.clip->d, -5);
+  const RenderParams p = render_params_for(v);
+  EXPECT_EQ(p.mode, RenderMode::mip);
+  EXPECT_EQ(p.das.d2, 3.0f);
+  EXPECT_EQ(p.isovalue, 300);
+  EXPECT_EQ(p.distance.fn, DistanceFunction::f2);
+}
+
+TEST(Protocol, DefaultsFillWhatIsMissing) {
+  const ViewRequest v = parse_client_message(R"({"type":"view"})").view;
+  EXPECT_EQ(v.width, 512);
+  EXPECT_EQ(v.mode, "das");
+  EXPECT_FALSE(v.window || v.crop || v.clip || v.isovalue);
+}
+
+TEST(Protocol, ClampsAbsurdSizes) {
+  EXPECT_EQ(parse_client_message(R"({"type":"view","width":100000000,"height":-5})").view.width, kMaxSide);
+  EXPECT_EQ(parse_client_message(R"({"type":"view","width":100000000,"height":-5})").view.height, kMinSide);
+  EXPECT_EQ(parse_client_message(R"({"type":"view","width":1e300})").view.width, kMaxSide);
+}
+
+TEST(Protocol, RefusesMalformedMessagesWithAReason) {
+  EXPECT_NE(refusal("{not json").find("malformed JSON"), std::string::npos);
+  EXPECT_NE(refusal("[1,2]").find("object"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"explode"})").find("unknown message type"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","preset":"ct-unicorn"})").find("unknown preset 'ct-unicorn'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","mode":"xray"})").find("unknown mode"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","width":"big"})").find("'width'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","camera":{"elevation":120}})").find("'elevation'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","camera":{"zoom":0}})").find("'zoom'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","crop":[1,2,3]})").find("'crop'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","crop":[5,1,0,1,0,1]})").find("x0 <= x1"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","clip":[0,0,0,1]})").find("normal"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","tf":[[0,1,1,1,2]]})").find("'tf'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","d1":2,"d2":1})").find("'d2'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","seq":-1})").find("'seq'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"open"})").find("path"), std::string::npos);
+  EXPECT_NE(refusal(std::string(kMaxMessageBytes + 1, ' ')).find("too long"), std::string::npos);
+}
+
+TEST(Protocol, WindowLevelRemapsThePresetRange) {
+  const Volume v = make_constant({4, 4, 4}, 0);
+  ViewRequest view;
+  view.preset = "ct-bone";  // 150..1500 HU
+  const TransferFunction plain = transfer_function_for(view, v, "gray");
+  EXPECT_EQ(plain.value_lo(), 150);
+  view.window = 200;
+  view.level = 100;
+  const TransferFunction moved = transfer_function_for(view, v, "gray");
+  EXPECT_DOUBLE_EQ(moved.value_lo(), 0);
+  EXPECT_DOUBLE_EQ(moved.value_hi(), 200);
+  view.preset = "window";
+  EXPECT_DOUBLE_EQ(transfer_function_for(view, v, "gray").value_hi(), 200);
+  view.tf = {{-10, {1, 0, 0, 0}}, {10, {1, 1, 1, 0.5f}}};
+  EXPECT_EQ(transfer_function_for(view, v, "gray").name(), "custom");
+}
+
+TEST(Protocol, FramesCarryTheirHeaderLengthAndSequence) {
+  FrameInfo info;
+  info.seq = 7;
+  info.format = "png";
+  const std::string frame = pack_frame(frame_header(info), {1, 2, 3});
+  const std::uint32_t n = std::uint8_t(frame[0]) | std::uint8_t(frame[1]) << 8 | std::uint8_t(frame[2]) << 16 |
+                          std::uint32_t(std::uint8_t(frame[3])) << 24;
+  const auto header = nlohmann::json::parse(frame.substr(4, n));
+  EXPECT_EQ(header["seq"], 7);
+  EXPECT_EQ(frame.size(), 4 + n + 3);
+  EXPECT_EQ(frame.back(), 3);
+}

@@ -1,0 +1,348 @@
+// dasray serve's page: sends the view over a WebSocket, paints the frames the server renders,
+// and turns mouse input into camera, window/level and parameter changes. While the user drags,
+// requests are "moving" (the server renders at reduced resolution, JPEG); on release a still
+// request follows at once (full resolution, lossless PNG). One request is in flight at a time
+// and input is coalesced into the next, so a slow frame never queues up stale ones.
+import { VIEWS, defaultState, parseHash, toHash, viewMessage } from './view_state.js';
+import { drawOrientation } from './orientation.js';
+
+const $ = (id) => document.getElementById(id);
+const canvas = $('view');
+const ctx2d = canvas.getContext('2d');
+const token = new URLSearchParams(location.search).get('token');
+const withToken = (path) => (token ? `${path}${path.includes('?') ? '&' : '?'}token=${encodeURIComponent(token)}` : path);
+
+let state = parseHash(location.hash);
+let info = null;           // /api/info
+let socket = null;
+let seq = 0;
+let inFlight = null;       // {seq, moving, sentAt, inputAt}
+let wanted = null;         // {moving, inputAt}: a request to send when the one in flight lands
+let lastStill = null;      // {blob, seq} of the last lossless frame, for "save PNG"
+const latencies = [];      // input-to-paint, ms, recent frames
+const paints = [];         // paint times, for fps
+let lastHeader = null;
+
+// Exposed for the browser tests and the benchmark.
+const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 }, frames: [], errors: [],
+  get state() { return state; }, get seq() { return seq; } };
+window.dasray = probe;
+
+function message(text) { $('message').textContent = text || ''; }
+
+// ---- connection ---------------------------------------------------------------------------
+function connect() {
+  const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
+  socket = new WebSocket(url);
+  socket.binaryType = 'arraybuffer';
+  socket.onopen = () => { inFlight = null; request(false); };
+  socket.onclose = () => { message('disconnected; retrying…'); setTimeout(connect, 1000); };
+  socket.onmessage = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data));
+}
+
+function onText(m) {
+  if (m.type === 'error') {
+    probe.errors.push(m);
+    message(m.message);
+    if (inFlight && m.seq === inFlight.seq) landed();
+  } else if (m.type === 'opening') {
+    message(`loading ${m.path}…`);
+  }
+}
+
+async function onFrame(buffer) {
+  const view = new DataView(buffer);
+  const n = view.getUint32(0, true);
+  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
+  const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
+  const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
+  if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
+  const bitmap = await createImageBitmap(blob);
+  // A still frame is never replaced by an older moving one that decoded later.
+  if (header.seq >= probe.painted.seq) {
+    paint(bitmap, header);
+    const now = performance.now();
+    if (request) latencies.push(now - request.inputAt);
+    if (latencies.length > 60) latencies.shift();
+    paints.push(now);
+    while (paints.length && now - paints[0] > 1000) paints.shift();
+    probe.painted = { seq: header.seq, moving: header.moving, at: now, width: header.width, height: header.height };
+    probe.frames.push({ seq: header.seq, moving: header.moving, latency: request ? now - request.inputAt : null,
+      at: now, width: header.width, height: header.height, render_ms: header.stats.render_ms });
+    if (probe.frames.length > 5000) probe.frames.shift();
+    if (!header.moving) lastStill = { blob, seq: header.seq };
+    lastHeader = header;
+    showStats();
+  }
+  bitmap.close();
+  if (request) landed();
+}
+
+function paint(bitmap, header) {
+  if (canvas.width !== header.canvas_width || canvas.height !== header.canvas_height) {
+    canvas.width = header.canvas_width;
+    canvas.height = header.canvas_height;
+  }
+  ctx2d.imageSmoothingEnabled = true;
+  ctx2d.imageSmoothingQuality = 'high';
+  ctx2d.drawImage(bitmap, 0, 0, canvas.width, canvas.height);
+}
+
+function landed() {
+  inFlight = null;
+  if (wanted) { const w = wanted; wanted = null; send(w.moving, w.inputAt); }
+}
+
+// Asks for a frame of the current state. While one is in flight the newest wish waits (a still
+// wish wins over a moving one and is sent at once: the server cancels the moving render).
+function request(moving, inputAt = performance.now()) {
+  if (!socket || socket.readyState !== WebSocket.OPEN) return;
+  if (inFlight && (moving || !inFlight.moving)) {
+    wanted = { moving: moving && (!wanted || wanted.moving), inputAt: wanted ? wanted.inputAt : inputAt };
+    return;
+  }
+  send(moving, inputAt);
+}
+
+function send(moving, inputAt) {
+  const { width, height } = canvasSize();
+  seq += 1;
+  inFlight = { seq, moving, sentAt: performance.now(), inputAt };
+  socket.send(JSON.stringify(viewMessage(state, seq, moving, width, height)));
+  if (!moving) history.replaceState(null, '', toHash(state));
+  drawOrientation($('orientation'), state.az, state.el);
+}
+
+function canvasSize() {
+  return { width: Math.max(16, Math.round(canvas.clientWidth)), height: Math.max(16, Math.round(canvas.clientHeight)) };
+}
+
+// ---- stats overlay ------------------------------------------------------------------------
+function percentile(values, p) {
+  if (!values.length) return NaN;
+  const s = [...values].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.floor(p * s.length))];
+}
+
+function showStats() {
+  const h = lastHeader, s = h.stats;
+  const f = (x) => (Number.isFinite(x) ? x.toFixed(1) : '–');
+  $('stats').textContent =
+    `${h.moving ? 'moving' : 'still'} ${h.format} ${h.width}×${h.height} of ${h.canvas_width}×${h.canvas_height}\n` +
+    `fps ${paints.length}   latency ${f(latencies.at(-1))} ms (p50 ${f(percentile(latencies, 0.5))}, p95 ${f(percentile(latencies, 0.95))})\n` +
+    `render ${f(s.render_ms)} = prep ${f(s.preprocess_ms)} + sampling ${f(s.sampling_ms)} + drawing ${f(s.drawing_ms)}\n` +
+    `encode ${f(s.encode_ms)}  queue ${f(s.queue_ms)}  samples/ray ${f(s.samples_per_ray)}  T ${f(s.isovalue)}`;
+}
+
+// ---- mouse --------------------------------------------------------------------------------
+let drag = null;  // {kind, x, y, start state}
+let wheelTimer = 0;
+
+function dragKind(e) {
+  if (e.button === 1 || (e.button === 0 && e.shiftKey)) return 'pan';
+  if (e.button === 2 || (e.button === 0 && e.ctrlKey)) return 'zoom';
+  if (e.button === 0 && e.altKey) return 'windowlevel';
+  return e.button === 0 ? 'orbit' : null;
+}
+
+function effectiveWindowLevel() {
+  if (state.window != null && state.level != null) return [state.window, state.level];
+  const p = presetInfo();
+  if (p) return [p.hi - p.lo, (p.hi + p.lo) / 2];
+  const sc = info && info.scan;
+  return sc ? [sc.value_max - sc.value_min, (sc.value_max + sc.value_min) / 2] : [1000, 0];
+}
+
+canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+canvas.addEventListener('pointerdown', (e) => {
+  const kind = dragKind(e);
+  if (!kind) return;
+  e.preventDefault();
+  canvas.setPointerCapture(e.pointerId);
+  drag = { kind, x: e.clientX, y: e.clientY, wl: effectiveWindowLevel() };
+});
+canvas.addEventListener('pointermove', (e) => {
+  if (!drag) return;
+  const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+  drag.x = e.clientX;
+  drag.y = e.clientY;
+  const h = Math.max(1, canvas.clientHeight);
+  if (drag.kind === 'orbit') {
+    state.az -= dx * 0.4;
+    state.el = Math.max(-90, Math.min(90, state.el + dy * 0.4));
+  } else if (drag.kind === 'pan') {
+    state.pan = [state.pan[0] - (dx / (h / 2)) / state.zoom, state.pan[1] + (dy / (h / 2)) / state.zoom];
+  } else if (drag.kind === 'zoom') {
+    state.zoom = Math.max(0.05, Math.min(50, state.zoom * Math.exp(-dy * 0.01)));
+  } else if (drag.kind === 'windowlevel') {
+    const [w, l] = drag.wl, k = w / Math.max(1, canvas.clientWidth);
+    drag.wl = [Math.max(1, w + dx * k * 2), l - dy * k * 2];
+    [state.window, state.level] = drag.wl;
+    syncControls();
+  }
+  request(true, e.timeStamp || performance.now());
+});
+const endDrag = () => { if (drag) { drag = null; request(false); } };
+canvas.addEventListener('pointerup', endDrag);
+canvas.addEventListener('pointercancel', endDrag);
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  state.zoom = Math.max(0.05, Math.min(50, state.zoom * Math.exp(-e.deltaY * 0.0015)));
+  request(true, e.timeStamp || performance.now());
+  clearTimeout(wheelTimer);
+  wheelTimer = setTimeout(() => request(false), 120);  // a wheel has no "up": settle when it pauses
+}, { passive: false });
+canvas.addEventListener('dblclick', () => resetCamera());
+
+function resetCamera() {
+  Object.assign(state, { az: 0, el: 0, zoom: 1, pan: [0, 0] });
+  request(false);
+}
+
+// ---- controls -----------------------------------------------------------------------------
+function presetInfo() {
+  if (!info) return null;
+  const name = state.preset || (info.scan && info.scan.default_preset);
+  return info.presets.find((p) => p.name === name) || null;
+}
+
+function fillSelect(select, values, current) {
+  select.replaceChildren(...values.map((v) => new Option(v.label ?? v, v.value ?? v)));
+  select.value = current;
+}
+
+function syncControls() {
+  $('preset').value = state.tf ? 'custom' : state.preset || (info && info.scan ? info.scan.default_preset : '');
+  $('mode').value = state.mode;
+  const [w, l] = effectiveWindowLevel();
+  $('window').value = Number(w.toFixed(1));
+  $('level').value = Number(l.toFixed(1));
+  $('iso').value = state.iso ?? '';
+  $('d1').value = state.d1;
+  $('d2').value = state.d2;
+  $('distance').value = state.distance;
+  $('crop').value = state.crop ? state.crop.join(',') : '';
+  $('clip').value = state.clip ? state.clip.join(',') : '';
+}
+
+function parseList(text, n) {
+  if (!text.trim()) return null;
+  const v = text.split(',').map(Number);
+  if (v.length !== n || !v.every(Number.isFinite)) throw new Error(`expected ${n} comma-separated numbers`);
+  return v;
+}
+
+function onControl(apply) {
+  return () => {
+    try {
+      apply();
+      message('');
+      request(false);
+    } catch (err) {
+      message(err.message);
+    }
+  };
+}
+
+function bindControls() {
+  for (const b of document.querySelectorAll('#views button[data-view]')) {
+    b.addEventListener('click', () => {
+      [state.az, state.el] = VIEWS[b.dataset.view];
+      state.pan = [0, 0];
+      request(false);
+    });
+  }
+  $('reset').addEventListener('click', resetCamera);
+  $('preset').addEventListener('change', onControl(() => {
+    state.preset = $('preset').value;
+    state.tf = null;
+    state.window = state.level = null;  // each preset starts at its own window
+    syncControls();
+  }));
+  $('mode').addEventListener('change', onControl(() => { state.mode = $('mode').value; }));
+  const wl = onControl(() => {
+    const w = Number($('window').value), l = Number($('level').value);
+    if (!(w > 0) || !Number.isFinite(l)) throw new Error('window must be > 0 and level a number');
+    state.window = w;
+    state.level = l;
+  });
+  $('window').addEventListener('change', wl);
+  $('level').addEventListener('change', wl);
+  $('iso').addEventListener('change', onControl(() => {
+    state.iso = $('iso').value === '' ? null : Number($('iso').value);
+  }));
+  $('d1').addEventListener('change', onControl(() => { state.d1 = Number($('d1').value); }));
+  $('d2').addEventListener('change', onControl(() => { state.d2 = Number($('d2').value); }));
+  $('distance').addEventListener('change', onControl(() => { state.distance = $('distance').value; }));
+  $('crop').addEventListener('change', onControl(() => { state.crop = parseList($('crop').value, 6); }));
+  $('clip').addEventListener('change', onControl(() => { state.clip = parseList($('clip').value, 4); }));
+  $('save').addEventListener('click', savePng);
+  $('link').addEventListener('click', async () => {
+    history.replaceState(null, '', toHash(state));
+    try {
+      await navigator.clipboard.writeText(location.href);
+      message('link copied');
+    } catch {
+      message(location.href);  // no clipboard permission: show it to copy by hand
+    }
+  });
+  $('scan').addEventListener('change', async () => {
+    const path = $('scan').value;
+    if (!path) return;
+    const r = await fetch(withToken(`/api/open?path=${encodeURIComponent(path)}`));
+    const body = await r.json();
+    if (!r.ok) return message(body.error);
+    message(`loading ${path}…`);
+    waitForScan();
+  });
+  new ResizeObserver(() => request(false)).observe(canvas);
+  window.addEventListener('hashchange', () => { state = parseHash(location.hash); syncControls(); request(false); });
+}
+
+function savePng() {
+  if (!lastStill) return message('no still frame yet');
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(lastStill.blob);
+  a.download = `dasray-${(info && info.scan ? info.scan.name : 'view').replace(/[^\w.-]+/g, '_')}.png`;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+async function loadInfo() {
+  const r = await fetch(withToken('/api/info'));
+  info = await r.json();
+  const presets = info.presets.map((p) => p.name).concat(['window', 'custom']);
+  fillSelect($('preset'), presets, state.preset);
+  fillSelect($('mode'), info.modes, state.mode);
+  fillSelect($('distance'), info.distances, state.distance);
+  $('scan').parentElement.hidden = !info.file_picker;
+  if (info.file_picker) {
+    const s = await (await fetch(withToken('/api/scans'))).json();
+    const entries = (s.scans || []).map((e) => ({ label: e.path, value: e.path }));
+    fillSelect($('scan'), [{ label: info.scan ? `(${info.scan.name})` : '(pick a scan)', value: '' }, ...entries], '');
+  }
+  if (info.load_error) message(info.load_error);
+  syncControls();
+  return info;
+}
+
+async function waitForScan() {
+  const before = info && info.scan ? info.scan.id : 0;
+  for (let i = 0; i < 600; ++i) {
+    await new Promise((r) => setTimeout(r, 250));
+    const now = await loadInfo();
+    if (now.load_error) return;
+    if (now.scan && now.scan.id !== before && !now.loading) {
+      message('');
+      Object.assign(state, defaultState(), { mode: state.mode });
+      syncControls();
+      return request(false);
+    }
+  }
+}
+
+bindControls();
+drawOrientation($('orientation'), state.az, state.el);
+loadInfo().then(connect);
