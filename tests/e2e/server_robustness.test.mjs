@@ -1,0 +1,170 @@
+// dasray serve under abuse, over the network: malformed messages, absurd sizes, unknown
+// presets, path traversal in the file picker, the token on a non-loopback bind (127.0.0.2),
+// a client that disconnects mid-frame, four clients at once and a flood of camera events.
+// After each, the server must still answer; at the end it must exit cleanly on SIGTERM.
+import { mkdirSync, mkdtempSync, readFileSync, symlinkSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { args, check, failed, need, startServer, stopServer } from './lib.mjs';
+
+const opt = args();
+const wsModule = await need('ws');
+const WebSocket = wsModule.WebSocket ?? wsModule.default;
+
+const base = mkdtempSync(path.join(os.tmpdir(), 'dasray-serve-'));
+mkdirSync(path.join(base, 'root'));
+writeFileSync(path.join(base, 'secret.nii'), 'not for clients');
+symlinkSync(path.join(base, 'secret.nii'), path.join(base, 'root', 'escape.nii'));
+
+const small = { width: 64, height: 64, camera: { azimuth: 10 } };
+
+// A client: open(), send(obj), next() -> the next message ({text} or {header, bytes}).
+function client(url) {
+  const ws = new WebSocket(url.replace(/^http/, 'ws').replace(/\/(\?|$)/, '/ws$1'));
+  const inbox = [], waiters = [];
+  ws.on('message', (data, binary) => {
+    let m;
+    if (binary) {
+      const n = data.readUInt32LE(0);
+      m = { header: JSON.parse(data.subarray(4, 4 + n).toString()), bytes: data.length - 4 - n };
+    } else {
+      m = { text: JSON.parse(data.toString()) };
+    }
+    const w = waiters.shift();
+    if (w) w(m); else inbox.push(m);
+  });
+  return {
+    ws,
+    open: () => new Promise((resolve, reject) => { ws.once('open', resolve); ws.once('error', reject); }),
+    send: (o) => ws.send(typeof o === 'string' ? o : JSON.stringify(o)),
+    next: (ms = 60000) => new Promise((resolve, reject) => {
+      if (inbox.length) return resolve(inbox.shift());
+      const t = setTimeout(() => reject(new Error('no message in time')), ms);
+      waiters.push((m) => { clearTimeout(t); resolve(m); });
+    }),
+  };
+}
+
+// The next frame (skipping text messages), or throws.
+async function frame(c) {
+  for (;;) {
+    const m = await c.next();
+    if (m.header) return m.header;
+  }
+}
+
+async function responsive(url, what) {
+  const c = client(url);
+  await c.open();
+  c.send({ type: 'view', seq: 1, ...small });
+  const f = await frame(c);
+  check(f.seq === 1 && f.format === 'png', `still responsive ${what}`);
+  c.ws.close();
+}
+
+const rss = (pid) => Number(readFileSync(`/proc/${pid}/status`, 'utf8').match(/VmRSS:\s+(\d+)/)[1]) / 1024;
+
+const server = await startServer(opt.dasray, ['--phantom', 'sphere', '--phantom-size', '64', '--root', path.join(base, 'root')]);
+let code = 1;
+try {
+  const url = server.url;
+  const c = client(url);
+  await c.open();
+
+  for (const [bad, expect] of [
+    ['{not json', 'malformed JSON'],
+    ['[1,2,3]', 'object'],
+    [{ type: 'teleport' }, 'unknown message type'],
+    [{ type: 'view', seq: 2, preset: 'ct-unicorn' }, "unknown preset 'ct-unicorn'"],
+    [{ type: 'view', seq: 3, mode: 'xray' }, 'unknown mode'],
+    [{ type: 'view', seq: 4, camera: { zoom: -1 } }, "'zoom'"],
+    [{ type: 'open', path: '../secret.nii' }, 'outside --root'],
+    [{ type: 'open', path: '/etc/passwd' }, 'absolute'],
+    [{ type: 'open', path: 'escape.nii' }, 'outside --root'],
+  ]) {
+    c.send(bad);
+    const m = await c.next();
+    check(m.text && m.text.type === 'error' && m.text.message.includes(expect),
+      `refused ${JSON.stringify(bad).slice(0, 60)}: ${m.text ? m.text.message : 'a frame'}`);
+  }
+  c.send('x'.repeat(300 * 1024));  // over the message limit: the server drops this client
+  await new Promise((r) => setTimeout(r, 200));
+  await responsive(url, 'after malformed messages and an oversized one');
+
+  const c2 = client(url);
+  await c2.open();
+  c2.send({ type: 'view', seq: 5, width: 1e9, height: -50, camera: { azimuth: 0 } });
+  const clamped = await frame(c2);
+  check(clamped.canvas_width === 2048 && clamped.canvas_height === 16, `absurd sizes are clamped (${clamped.canvas_width}x${clamped.canvas_height})`);
+
+  // HTTP: traversal through /api/open, listing only inside root, unknown pages.
+  for (const p of ['..%2Fsecret.nii', '%2Fetc%2Fpasswd', 'escape.nii']) {
+    const r = await fetch(`${url}api/open?path=${p}`);
+    const body = await r.json();
+    check(r.status === 400 && /refused/.test(body.error), `GET /api/open?path=${p} -> ${r.status} ${body.error}`);
+  }
+  const listing = await (await fetch(`${url}api/scans`)).json();
+  check(Array.isArray(listing.scans) && !JSON.stringify(listing).includes('secret'), 'the file picker lists nothing outside --root');
+  check((await fetch(`${url}nope`)).status === 404, 'unknown pages are 404');
+
+  // Disconnect mid-frame: ask for a big still frame and drop the connection at once.
+  for (let i = 0; i < 3; ++i) {
+    const d = client(url);
+    await d.open();
+    d.send({ type: 'view', seq: 1, width: 1024, height: 1024 });
+    d.ws.terminate();
+  }
+  await responsive(url, 'after three clients disconnected mid-frame');
+
+  // Four clients at once, each gets its own frames.
+  const four = [0, 1, 2, 3].map(() => client(url));
+  await Promise.all(four.map((x) => x.open()));
+  four.forEach((x, i) => x.send({ type: 'view', seq: 10 + i, ...small, camera: { azimuth: 30 * i } }));
+  const got = await Promise.all(four.map(frame));
+  check(got.every((f, i) => f.seq === 10 + i), `four clients each got their frame (${got.map((f) => f.seq).join(', ')})`);
+  four.forEach((x) => x.ws.close());
+
+  // A flood of camera events: memory stays bounded and the last request is answered.
+  const before = rss(server.proc.pid);
+  const f = client(url);
+  await f.open();
+  for (let i = 1; i <= 3000; ++i) f.send({ type: 'view', seq: i, moving: true, width: 256, height: 256, camera: { azimuth: i } });
+  f.send({ type: 'view', seq: 3001, width: 256, height: 256 });
+  let last;
+  do last = await frame(f); while (last.seq !== 3001);
+  const after = rss(server.proc.pid);
+  check(after - before < 150, `3000 queued camera events: the last one was answered, RSS ${before.toFixed(0)} -> ${after.toFixed(0)} MB`);
+  f.ws.close();
+  code = failed() ? 1 : 0;
+} catch (e) {
+  console.log(`FAIL ${e.stack}`);
+}
+const exit = await stopServer(server);
+check(exit === 0, `the server exits cleanly on SIGTERM (code ${exit})`);
+if (exit !== 0) code = 1;
+
+// The token on a non-loopback bind.
+try {
+  const guarded = await startServer(opt.dasray, ['--phantom', 'sphere', '--phantom-size', '32', '--host', '127.0.0.2']);
+  const withToken = new URL(guarded.url);
+  const token = withToken.searchParams.get('token');
+  check(/^[0-9a-f]{32}$/.test(token || ''), `127.0.0.2 printed a URL with a token (${guarded.url})`);
+  const bare = `${withToken.origin}/`;
+  check((await fetch(bare)).status === 403, 'the page without the token is 403');
+  check((await fetch(`${bare}api/info?token=${'0'.repeat(32)}`)).status === 403, 'a wrong token is 403');
+  check((await fetch(`${bare}api/info?token=${token}`)).status === 200, 'the right token is 200');
+  const refused = client(bare);
+  const upgrade = await refused.open().then(() => 'open', (e) => e.message);
+  check(upgrade !== 'open', `the WebSocket upgrade without the token is refused (${upgrade})`);
+  const allowed = client(guarded.url);
+  await allowed.open();
+  allowed.send({ type: 'view', seq: 1, ...small });
+  check((await frame(allowed)).seq === 1, 'the WebSocket with the token gets frames');
+  allowed.ws.close();
+  const exit2 = await stopServer(guarded);
+  check(exit2 === 0, `the 127.0.0.2 server exits cleanly (code ${exit2})`);
+} catch (e) {
+  console.log(`FAIL ${e.stack}`);
+  code = 1;
+}
+process.exit(failed() ? 1 : code);
