@@ -24,7 +24,11 @@ const paints = [];         // paint times, for fps
 let lastHeader = null;
 
 // Exposed for the browser tests and the benchmark.
+// captureNext: the next moving frame painted is kept (pixels + the state it shows), so the
+// benchmark can compare it with the still frame of the same camera; show(s) renders state s.
 const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 }, frames: [], errors: [],
+  captureNext: false, captures: [],
+  show(s) { state = structuredClone(s); request(false); },
   get state() { return state; }, get seq() { return seq; } };
 window.dasray = probe;
 
@@ -61,6 +65,10 @@ async function onFrame(buffer) {
   // A still frame is never replaced by an older moving one that decoded later.
   if (header.seq >= probe.painted.seq) {
     paint(bitmap, header);
+    if (header.moving && probe.captureNext && request) {
+      probe.captureNext = false;
+      probe.captures.push({ state: request.state, pixels: ctx2d.getImageData(0, 0, canvas.width, canvas.height) });
+    }
     const now = performance.now();
     if (request) latencies.push(now - request.inputAt);
     if (latencies.length > 60) latencies.shift();
@@ -101,13 +109,14 @@ function request(moving, inputAt = performance.now()) {
     wanted = { moving: moving && (!wanted || wanted.moving), inputAt: wanted ? wanted.inputAt : inputAt };
     return;
   }
+  if (!moving) wanted = null;  // the still frame supersedes any moving wish
   send(moving, inputAt);
 }
 
 function send(moving, inputAt) {
   const { width, height } = canvasSize();
   seq += 1;
-  inFlight = { seq, moving, sentAt: performance.now(), inputAt };
+  inFlight = { seq, moving, sentAt: performance.now(), inputAt, state: structuredClone(state) };
   socket.send(JSON.stringify(viewMessage(state, seq, moving, width, height)));
   if (!moving) history.replaceState(null, '', toHash(state));
   drawOrientation($('orientation'), state.az, state.el);

@@ -16,7 +16,9 @@ namespace dasray::serve {
 class MovingScale {
  public:
   static constexpr double kMovingBudgetMs = 24;
-  static constexpr int kMaxDivisor = 8;
+  // Below 1/4 of the canvas a moving frame blurs too much (measured: ~27 dB PSNR at 1/8 on
+  // the head CT); past that the frame rate drops instead.
+  static constexpr int kMaxDivisor = 4;
   int divisor() const { return divisor_; }
   // Feeds the time a moving frame took at the current divisor.
   void update(double render_ms);
