@@ -1,10 +1,6 @@
-// DICOM: decoding a series with GDCM's ImageReader, ordering slices by position, checking the
-// spacing, and converting pixels (rescale, MONOCHROME1) into one Volume in patient LPS space.
-#include <gdcmImage.h>
-#include <gdcmImageReader.h>
-#include <gdcmReader.h>
-#include <gdcmSequenceOfItems.h>
-
+// DICOM: a series decoded by GDCM in a guarded child (dicom_decode.cpp), ordered by position
+// here, its spacing checked, and its pixels converted (rescale, MONOCHROME1) into one Volume in
+// patient LPS space.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,193 +17,12 @@ using namespace dicom_detail;
 
 namespace {
 
-const gdcm::Tag kImagePosition(0x0020, 0x0032);
-const gdcm::Tag kWindowCenter(0x0028, 0x1050);
-const gdcm::Tag kWindowWidth(0x0028, 0x1051);
-const gdcm::Tag kPerFrameGroups(0x5200, 0x9230);
-const gdcm::Tag kPlanePosition(0x0020, 0x9113);
-
-// One decoded file: geometry as GDCM reports it (LPS, mm) plus its raw pixels.
-struct FileImage {
-  std::string path;
-  std::int64_t columns = 0, rows = 0, frames = 1;
-  gdcm::PixelFormat::ScalarType scalar = gdcm::PixelFormat::UNKNOWN;
-  unsigned bits_stored = 0;
-  bool is_signed = false;
-  unsigned samples = 1;
-  bool monochrome1 = false;
-  Vec3 row_dir, col_dir, origin;
-  bool has_position = false;
-  std::vector<Vec3> frame_positions;  // Enhanced multi-frame: one per frame; else empty
-  double spacing_x = 1, spacing_y = 1, spacing_z = 1;
-  double slope = 1, intercept = 0;
-  std::optional<WindowLevel> window;
-  std::vector<char> pixels;
-};
-
-// A slice of the series: frame `frame` of file `file`, at `position` (LPS mm).
 struct Slice {
   std::size_t file = 0;
   std::int64_t frame = 0;
   Vec3 position;
   double along = 0;  // position projected on the slice normal, mm
 };
-
-std::string element_string(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
-  if (!ds.FindDataElement(tag)) return {};
-  const gdcm::ByteValue* bv = ds.GetDataElement(tag).GetByteValue();
-  if (!bv || !bv->GetPointer()) return {};
-  std::string s(bv->GetPointer(), bv->GetLength());
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
-  return s;
-}
-
-// Decimal-string values "a\b\c".
-std::vector<double> ds_values(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, '\\')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (end == item.c_str() || !std::isfinite(v)) return {};
-    values.push_back(v);
-  }
-  return values;
-}
-
-std::optional<WindowLevel> read_window(const gdcm::DataSet& ds) {
-  const auto center = ds_values(element_string(ds, kWindowCenter));
-  const auto width = ds_values(element_string(ds, kWindowWidth));
-  if (center.empty() || width.empty() || width.front() <= 0) return std::nullopt;
-  return WindowLevel{center.front(), width.front()};
-}
-
-// Enhanced multi-frame: ImagePositionPatient of every frame, from the per-frame functional groups.
-std::vector<Vec3> read_frame_positions(const gdcm::DataSet& ds, std::int64_t frames) {
-  std::vector<Vec3> positions;
-  if (frames < 2 || !ds.FindDataElement(kPerFrameGroups)) return positions;
-  const gdcm::SmartPointer<gdcm::SequenceOfItems> groups = ds.GetDataElement(kPerFrameGroups).GetValueAsSQ();
-  if (!groups || static_cast<std::int64_t>(groups->GetNumberOfItems()) != frames) return positions;
-  for (gdcm::SequenceOfItems::SizeType i = 1; i <= groups->GetNumberOfItems(); ++i) {
-    const gdcm::DataSet& frame = groups->GetItem(i).GetNestedDataSet();
-    if (!frame.FindDataElement(kPlanePosition)) return {};
-    const gdcm::SmartPointer<gdcm::SequenceOfItems> plane = frame.GetDataElement(kPlanePosition).GetValueAsSQ();
-    if (!plane || plane->GetNumberOfItems() < 1) return {};
-    const auto v = ds_values(element_string(plane->GetItem(1).GetNestedDataSet(), kImagePosition));
-    if (v.size() != 3) return {};
-    positions.push_back({v[0], v[1], v[2]});
-  }
-  return positions;
-}
-
-std::string pi_name(gdcm::PhotometricInterpretation::PIType pi) {
-  const char* name = gdcm::PhotometricInterpretation::GetPIString(pi);
-  return name ? name : "?";
-}
-
-std::size_t bytes_per_sample(gdcm::PixelFormat::ScalarType t) {
-  switch (t) {
-    case gdcm::PixelFormat::UINT8:
-    case gdcm::PixelFormat::INT8:
-      return 1;
-    case gdcm::PixelFormat::UINT16:
-    case gdcm::PixelFormat::INT16:
-      return 2;
-    case gdcm::PixelFormat::UINT32:
-    case gdcm::PixelFormat::INT32:
-      return 4;
-    default:
-      return 0;
-  }
-}
-
-// GDCM pads a native Pixel Data element cut short by the end of the file (with only a
-// warning); find where its value starts and compare with the file size.
-void check_not_truncated(const std::string& path, const gdcm::TransferSyntax& ts, std::size_t expected) {
-  if (ts.IsEncapsulated() || ts == gdcm::TransferSyntax::DeflatedExplicitVRLittleEndian) return;
-  gdcm::Reader header;
-  header.SetFileName(path.c_str());
-  const gdcm::Tag pixel_data(0x7fe0, 0x0010);
-  if (!header.ReadUpToTag(pixel_data, {pixel_data})) return;
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  const std::size_t start = header.GetStreamCurrentPosition();
-  if (!ec && start <= size && size - start < expected)
-    throw Error(ErrorKind::format, path + ": Pixel Data is truncated: " + std::to_string(size - start) +
-                                       " bytes left in the file, " + std::to_string(expected) + " expected");
-}
-
-FileImage load_file(const std::string& path) {
-  gdcm::ImageReader reader;
-  reader.SetFileName(path.c_str());
-  bool ok = false;
-  try {
-    ok = reader.Read();
-  } catch (const std::exception&) {
-    ok = false;
-  }
-  if (!ok) throw Error(ErrorKind::format, path + ": GDCM cannot read it as a DICOM image (corrupt or truncated?)");
-  const gdcm::Image& image = reader.GetImage();
-  const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
-  const char* syntax = reader.GetFile().GetHeader().GetDataSetTransferSyntax().GetString();
-
-  FileImage f;
-  f.path = path;
-  const unsigned* dims = image.GetDimensions();
-  f.columns = dims[0];
-  f.rows = dims[1];
-  f.frames = image.GetNumberOfDimensions() > 2 ? std::max(1u, dims[2]) : 1;
-  const gdcm::PixelFormat& pf = image.GetPixelFormat();
-  f.scalar = pf.GetScalarType();
-  f.bits_stored = pf.GetBitsStored();
-  f.is_signed = pf.GetPixelRepresentation() == 1;
-  f.samples = pf.GetSamplesPerPixel();
-  const auto pi = image.GetPhotometricInterpretation().GetType();
-  if (f.samples != 1 ||
-      (pi != gdcm::PhotometricInterpretation::MONOCHROME1 && pi != gdcm::PhotometricInterpretation::MONOCHROME2))
-    throw Error(ErrorKind::unsupported, path + ": PhotometricInterpretation " + pi_name(pi) + " with " +
-                                            std::to_string(f.samples) +
-                                            " sample(s) per pixel; only greyscale MONOCHROME1/2 is supported");
-  f.monochrome1 = pi == gdcm::PhotometricInterpretation::MONOCHROME1;
-  if (bytes_per_sample(f.scalar) == 0)
-    throw Error(ErrorKind::unsupported, path + ": pixel format " + std::string(pf.GetScalarTypeAsString()) +
-                                            "; expected 8, 16 or 32-bit integers");
-
-  const double* dc = image.GetDirectionCosines();
-  f.row_dir = {dc[0], dc[1], dc[2]};
-  f.col_dir = {dc[3], dc[4], dc[5]};
-  const double* origin = image.GetOrigin();
-  f.origin = {origin[0], origin[1], origin[2]};
-  f.frame_positions = read_frame_positions(ds, f.frames);
-  f.has_position = ds.FindDataElement(kImagePosition) || !f.frame_positions.empty() ||
-                   ds.FindDataElement(gdcm::Tag(0x5200, 0x9229));  // shared functional groups
-  f.spacing_x = image.GetSpacing(0);
-  f.spacing_y = image.GetSpacing(1);
-  f.spacing_z = image.GetSpacing(2);
-  f.slope = image.GetSlope();
-  f.intercept = image.GetIntercept();
-  f.window = read_window(ds);
-
-  const std::size_t expected = static_cast<std::size_t>(f.columns * f.rows * f.frames) * bytes_per_sample(f.scalar);
-  if (image.GetBufferLength() != expected)
-    throw Error(ErrorKind::format, path + ": pixel data decodes to " + std::to_string(image.GetBufferLength()) +
-                                       " bytes, expected " + std::to_string(expected) + " for " +
-                                       std::to_string(f.columns) + " x " + std::to_string(f.rows) + " x " +
-                                       std::to_string(f.frames));
-  check_not_truncated(path, reader.GetFile().GetHeader().GetDataSetTransferSyntax(), expected);
-  f.pixels.resize(expected);
-  bool decoded = false;
-  try {
-    decoded = image.GetBuffer(f.pixels.data());
-  } catch (const std::exception&) {
-    decoded = false;
-  }
-  if (!decoded)
-    throw Error(ErrorKind::unsupported,
-                path + ": cannot decode the pixel data (transfer syntax " + std::string(syntax ? syntax : "?") + ")");
-  return f;
-}
 
 bool near(Vec3 a, Vec3 b, double tolerance) { return length(a - b) <= tolerance; }
 
@@ -380,7 +195,7 @@ Volume assemble(const std::vector<FileImage>& files, const std::vector<Slice>& s
     using T = decltype(tag);
     for (const Slice& s : slices) {
       const T* src =
-          reinterpret_cast<const T*>(files[s.file].pixels.data()) + static_cast<std::size_t>(s.frame) * plane;
+          reinterpret_cast<const T*>(files[s.file].pixels) + static_cast<std::size_t>(s.frame) * plane;
       medical::accumulate(stats, src, plane, rescales[s.file]);
     }
   });
@@ -391,18 +206,26 @@ Volume assemble(const std::vector<FileImage>& files, const std::vector<Slice>& s
     for (std::size_t k = 0; k < slices.size(); ++k) {
       const Slice& s = slices[k];
       const T* src =
-          reinterpret_cast<const T*>(files[s.file].pixels.data()) + static_cast<std::size_t>(s.frame) * plane;
+          reinterpret_cast<const T*>(files[s.file].pixels) + static_cast<std::size_t>(s.frame) * plane;
       medical::store(volume, k * plane, src, plane, rescales[s.file]);
     }
   });
   return volume;
 }
 
-Volume read_series(const Series& series, const DicomReadOptions& options, MedicalInfo* info,
-                   const std::string& where_input) {
+// The series the options ask for (or the largest). Throws argument if it is not there.
+const Series& chosen_series(const std::vector<Series>& all, const DicomReadOptions& options, const std::string& where) {
+  if (options.series_uid.empty()) return all.front();
+  for (const Series& s : all)
+    if (s.uid == options.series_uid) return s;
+  std::string available;
+  for (const Series& s : all) available += (available.empty() ? "" : ", ") + s.uid;
+  throw Error(ErrorKind::argument, where + ": no series " + options.series_uid + " (found " + available + ")");
+}
+
+Volume read_series(const Series& series, const std::vector<FileImage>& files, const DicomReadOptions& options,
+                   MedicalInfo* info, const std::string& where_input) {
   const std::string where = where_input + ": series " + (series.uid.empty() ? "(no SeriesInstanceUID)" : series.uid);
-  std::vector<FileImage> files;
-  for (const ScannedFile& scanned : series.files) files.push_back(load_file(scanned.path));
   check_consistent(files, where);
 
   const FileImage& first = files.front();
@@ -438,15 +261,24 @@ Volume read_series(const Series& series, const DicomReadOptions& options, Medica
   return volume;
 }
 
+// GDCM's work (the header scan and every file's decode) runs in a guarded child after the
+// length screen; ordering and assembling the volume runs here, on the child's reply.
 Volume read_from(const std::vector<fs::path>& files, const DicomReadOptions& options, MedicalInfo* info,
                  const std::string& where) {
-  const std::vector<Series> all = scan_series(files, where);
-  if (options.series_uid.empty()) return read_series(all.front(), options, info, where);
-  for (const Series& s : all)
-    if (s.uid == options.series_uid) return read_series(s, options, info, where);
-  std::string available;
-  for (const Series& s : all) available += (available.empty() ? "" : ", ") + s.uid;
-  throw Error(ErrorKind::argument, where + ": no series " + options.series_uid + " (found " + available + ")");
+  const std::vector<fs::path> screened = screen_files(files);
+  const medical::ChildOutput out = medical::run_guarded(
+      [&](medical::ChildSink& sink) {
+        const std::vector<Series> all = scan_series(screened, where, files.size());
+        const Series& series = chosen_series(all, options, where);
+        std::vector<FileImage> decoded;
+        for (const ScannedFile& scanned : series.files) decoded.push_back(decode_file(scanned.path, sink));
+        sink.reply(encode_files(series, decoded));
+      },
+      where, "GDCM");
+  Series series;
+  const std::vector<FileImage> decoded = decode_files(out.reply(), series, out.pixels(), out.pixel_bytes());
+  if (decoded.empty()) throw Error(ErrorKind::format, where + ": DICOM reader process: no files (internal error)");
+  return read_series(series, decoded, options, info, where);
 }
 
 }  // namespace

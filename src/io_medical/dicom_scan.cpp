@@ -2,29 +2,13 @@
 #include <gdcmScanner.h>
 #include <gdcmTrace.h>
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
 
 #include "io_medical/dicom_internal.h"
-
-// AddressSanitizer reserves terabytes of address space, so the child's RLIMIT_AS must stay off.
-#if defined(__SANITIZE_ADDRESS__)
-#define DASRAY_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DASRAY_ASAN 1
-#endif
-#endif
 
 namespace dasray {
 namespace dicom_detail {
@@ -59,53 +43,6 @@ std::int64_t to_count(const std::string& text, std::int64_t fallback) {
   return end != text.c_str() && v > 0 ? v : fallback;
 }
 
-// Bytes of address space this process maps now (from /proc/self/statm), or 0 if unknown.
-std::size_t mapped_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  std::size_t pages = 0;
-  return statm >> pages ? pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) : 0;
-}
-
-// Scans the headers once in a child process first. Debian's GDCM is built with assert() on,
-// and malformed files abort the process inside gdcm::Scanner (found by fuzz_dicom), or make it
-// allocate gigabytes from a bogus length field; neither can be caught in-process. The child
-// gets 256 MiB of address space beyond what is mapped now; if it dies or fails, the parent
-// refuses the input with one line instead of dying with it. Headers are small, so the second
-// scan costs little. Where fork fails, the scan runs unprotected.
-void probe_scan_in_child(const std::vector<std::string>& names, const std::string& where) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return;
-  if (pid == 0) {
-    // GDCM's assert text would be a second, confusing line: the parent reports instead.
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    if (null_fd >= 0) ::dup2(null_fd, STDERR_FILENO);
-#if !defined(DASRAY_ASAN)
-    const std::size_t mapped = mapped_bytes();
-    if (mapped > 0) {
-      const rlim_t limit = static_cast<rlim_t>(mapped + (std::size_t(256) << 20));
-      const rlimit rl{limit, limit};
-      ::setrlimit(RLIMIT_AS, &rl);
-    }
-#endif
-    try {
-      gdcm::Scanner scanner;
-      scanner.AddTag(kRows);
-      scanner.Scan(names);
-    } catch (...) {
-      ::_exit(3);
-    }
-    ::_exit(0);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return;
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
-  const std::string how = WIFSIGNALED(status) ? "aborted (signal " + std::to_string(WTERMSIG(status)) + ")"
-                                              : "failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
-  throw Error(ErrorKind::format, where + ": GDCM " + how + " reading the DICOM headers: a file is malformed");
-}
-
 }  // namespace
 
 void quiet_gdcm() {
@@ -132,7 +69,7 @@ std::vector<fs::path> collect_files(const fs::path& path) {
   return files;
 }
 
-std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::string& where) {
+std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::string& where, std::size_t looked_at) {
   quiet_gdcm();
   gdcm::Scanner scanner;
   for (const gdcm::Tag& tag :
@@ -141,7 +78,6 @@ std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::s
   std::vector<std::string> names;
   names.reserve(files.size());
   for (const fs::path& f : files) names.push_back(f.string());
-  probe_scan_in_child(names, where);
   try {
     scanner.Scan(names);
   } catch (const std::exception& e) {
@@ -173,7 +109,7 @@ std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::s
   }
   if (by_uid.empty())
     throw Error(ErrorKind::format,
-                where + ": no DICOM image found (" + std::to_string(files.size()) + " file(s) looked at)");
+                where + ": no DICOM image found (" + std::to_string(looked_at) + " file(s) looked at)");
 
   std::vector<Series> series;
   for (auto& [uid, s] : by_uid) series.push_back(std::move(s));
@@ -182,12 +118,32 @@ std::vector<Series> scan_series(const std::vector<fs::path>& files, const std::s
   return series;
 }
 
+std::vector<fs::path> screen_files(const std::vector<fs::path>& files) {
+  std::vector<fs::path> kept;
+  for (const fs::path& f : files) {
+    const LengthCheck check = check_element_lengths(f.string());
+    if (check.problem.empty()) {
+      kept.push_back(f);
+    } else if (check.has_preamble) {
+      throw Error(ErrorKind::format, f.string() + ": " + check.problem);
+    }
+  }
+  return kept;
+}
+
+std::vector<Series> scan_series_guarded(const std::vector<fs::path>& files, const std::string& where) {
+  const std::vector<fs::path> screened = screen_files(files);
+  const medical::ChildOutput out = medical::run_guarded(
+      [&](medical::ChildSink& sink) { sink.reply(encode_series(scan_series(screened, where, files.size()))); }, where, "GDCM");
+  return decode_series(out.reply());
+}
+
 }  // namespace dicom_detail
 
 std::vector<DicomSeriesInfo> list_dicom_series(const std::filesystem::path& path) {
   using namespace dicom_detail;
   std::vector<DicomSeriesInfo> out;
-  for (const Series& s : scan_series(collect_files(path), path.string())) {
+  for (const Series& s : scan_series_guarded(collect_files(path), path.string())) {
     DicomSeriesInfo info;
     info.uid = s.uid;
     info.description = s.files.front().description;
