@@ -59,7 +59,7 @@ for r in "${readers[@]}"; do
   regressions=("$root"/fuzz/regressions/"$r"/*)
   shopt -u nullglob
   if [[ ${#regressions[@]} -gt 0 ]]; then
-    if ! "$exe" -runs=1 -rss_limit_mb=2560 -malloc_limit_mb="${FUZZ_MALLOC_LIMIT_MB:-512}" "${regressions[@]}" >"$build/logs/$r.regressions.log" 2>&1 </dev/null; then
+    if ! "$exe" -runs=1 -artifact_prefix="$artifacts" -rss_limit_mb=2560 -malloc_limit_mb="${FUZZ_MALLOC_LIMIT_MB:-512}" "${regressions[@]}" >"$build/logs/$r.regressions.log" 2>&1 </dev/null; then
       echo "fuzz_$r: a regression input crashes again (see $build/logs/$r.regressions.log)"
       status=1
     fi

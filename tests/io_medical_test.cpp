@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -405,6 +406,31 @@ TEST(Dicom, BadInputGetsOneLineErrors) {
   message = error_of([&] { read_dicom(mixed); });
   EXPECT_NE(message.find("mixed series: '" + (mixed / "b").string() + "' has Columns x Rows 5x3"), std::string::npos)
       << message;
+}
+
+// A length field larger than the file (what fuzz_dicom found GDCM allocating gigabytes for) is
+// refused by the length screen, naming the element, before GDCM sees the file.
+TEST(Dicom, ElementLengthPastTheEndOfTheFileIsRefused) {
+  const fs::path dir = test::temp_dir();
+  SliceSpec s;
+  s.description = "forged";
+  write_slice(dir / "slice.dcm", s, slice_pixels(s, 0));
+  std::string bytes;
+  {
+    std::ifstream in(dir / "slice.dcm", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // SeriesDescription (0008,103e), explicit VR LO: tag, "LO", a 2-byte length.
+  const std::size_t at = bytes.find(std::string("\x08\x00\x3e\x10LO", 6));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 6] = '\xf0';
+  bytes[at + 7] = '\xff';
+  std::ofstream(dir / "slice.dcm", std::ios::binary) << bytes;
+  const std::size_t left = bytes.size() - at - 8;
+  const std::string expected = (dir / "slice.dcm").string() + ": element (0008,103e) declares 65520 bytes, only " +
+                               std::to_string(left) + " left in the file (corrupt or truncated)";
+  EXPECT_EQ(error_of([&] { read_dicom(dir); }), expected);
+  EXPECT_EQ(error_of([&] { list_dicom_series(dir); }), expected);
 }
 
 TEST(Dicom, LooksLikeDicom) {

@@ -2,13 +2,17 @@
 // the element's declared length before it reads the value, so one forged length in a tiny file
 // costs gigabytes (found by fuzz_dicom). This walk reads only element headers (tag, VR, length)
 // and refuses a file where a declared length runs past the end of the file; it does not
-// interpret any value except the transfer syntax UID. Where it cannot follow the encoding it
-// stops and leaves the file to GDCM (which then runs in the guarded child, dicom_isolate.cpp).
+// interpret any value except the transfer syntax UID. It also refuses what the standard never
+// allows (a stray (fffe,xxxx) tag, an element inside encapsulated Pixel Data), where GDCM's
+// recovery reads on from a guessed place. Where it cannot follow the encoding (deflated data,
+// UN of undefined length) it stops and leaves the file to GDCM, which runs in the guarded child
+// (guarded_child.h) anyway.
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -79,6 +83,8 @@ class LengthWalk {
     bool in_meta = true;
     while (pos_ + 8 <= size_) {
       while (!open_.empty() && open_.back().end != kOpenEnd && pos_ >= open_.back().end) open_.pop_back();
+      limit_ = size_;
+      for (const Open& o : open_) limit_ = std::min<std::uint64_t>(limit_, o.end);
       const unsigned group = u16(pos_, in_meta || little_);
       if (in_meta && group != 0x0002 && open_.empty()) {
         // The data set proper: the encoding the transfer syntax names, explicit VR by sniffing
@@ -119,15 +125,27 @@ class LengthWalk {
            " bytes, only " + std::to_string(left) + " left in the file (corrupt or truncated)";
   }
 
+  // Whether an element (header, then `length` bytes unless undefined) fits: in the file, and
+  // within the defined-length item or sequence that holds it (else GDCM's recovery reads on
+  // from a guessed place, and a later "length" is whatever bytes it lands on).
+  std::string check_fits(unsigned group, unsigned element, std::size_t header, std::uint32_t length) const {
+    const std::uint64_t value = length == kUndefined ? 0 : length;
+    if (value > left_after(header)) return too_long(group, element, value, header);
+    if (pos_ + header + value > limit_)
+      return "element (" + hex4(group) + "," + hex4(element) + ") runs past the end of the item holding it " +
+             "(corrupt file)";
+    return {};
+  }
+
   // One element header at pos_; moves past it (into it, for sequences and items).
   std::string step(unsigned group, unsigned element, bool little, bool in_meta) {
     const bool in_fragments = !open_.empty() && open_.back().fragments;
     if (group == 0xfffe) {  // items and delimiters: tag and a 4-byte length, no VR
       const std::uint32_t length = u32(pos_ + 4, little);
-      if (element == 0xe000 && length != kUndefined && length > left_after(8))
-        return too_long(group, element, length, 8);
+      const std::string problem = check_fits(group, element, 8, element == 0xe000 ? length : 0);
+      if (!problem.empty()) return problem;
       if (element == 0xe000 && in_fragments) {
-        if (length == kUndefined) return stop();
+        if (length == kUndefined) return "a Pixel Data fragment has undefined length (corrupt file)";
         pos_ += 8 + std::size_t{length};  // a fragment: raw codec bytes
       } else if (element == 0xe000) {
         open_.push_back({length == kUndefined ? kOpenEnd : pos_ + 8 + length, false});
@@ -136,17 +154,20 @@ class LengthWalk {
         if (!open_.empty() && open_.back().end == kOpenEnd) open_.pop_back();
         pos_ += 8;
       } else {
-        return stop();
+        return "tag (fffe," + hex4(element) + ") is neither an item nor a delimiter (corrupt file)";
       }
       return {};
     }
-    if (in_fragments) return stop();  // only items belong in encapsulated pixel data
+    if (in_fragments)  // only items belong in encapsulated pixel data
+      return "element (" + hex4(group) + "," + hex4(element) + ") inside encapsulated Pixel Data (corrupt file)";
 
     std::size_t header = 8;
     std::uint32_t length = 0;
     std::string_view vr;
+    // No VR where explicit VR should have one: GDCM reads on as implicit VR (broken writers
+    // mix the two), and so does this walk.
+    if ((explicit_ || in_meta) && !looks_like_vr(p_ + pos_ + 4)) explicit_ = in_meta = false;
     if (explicit_ || in_meta) {
-      if (!looks_like_vr(p_ + pos_ + 4)) return stop();  // not followable; GDCM copes or refuses
       vr = std::string_view(reinterpret_cast<const char*>(p_ + pos_ + 4), 2);
       if (has_long_length(vr)) {
         if (pos_ + 12 > size_) return {};
@@ -159,6 +180,7 @@ class LengthWalk {
       length = u32(pos_ + 4, little);
     }
     const bool pixel_data = group == 0x7fe0 && element == 0x0010;
+    if (std::string problem = check_fits(group, element, header, length); !problem.empty()) return problem;
     if (length == kUndefined) {
       // A sequence, or encapsulated pixel data; UN with undefined length holds implicit VR
       // data inside explicit VR, which this walk does not follow.
@@ -168,7 +190,6 @@ class LengthWalk {
       pos_ += header;
       return {};
     }
-    if (length > left_after(header)) return too_long(group, element, length, header);
     if (in_meta && group == 0x0002 && element == 0x0010) note_transfer_syntax(pos_ + header, length);
     // Sequences of defined length: walk their items too (in implicit VR, a value that starts
     // with an item tag is a sequence, the way GDCM tells).
@@ -198,6 +219,7 @@ class LengthWalk {
   const unsigned char* p_;
   std::size_t size_;
   std::size_t pos_ = 0;
+  std::uint64_t limit_ = 0;  // end of the innermost defined-length item or sequence, or of the file
   bool explicit_ = true, little_ = true, deflated_ = false, stopped_ = false;
   std::vector<Open> open_;
 };
