@@ -42,7 +42,8 @@ TEST(FuzzRegressions, Inv3NullArchiveMessage) {
   expect_refused("inv3", ".inv3", [](const fs::path& p) { dasray::read_inv3(p); });
 }
 
-// GDCM asserts and huge allocations: refused after a probe scan in a child process.
+// GDCM asserts and huge allocations: refused by the length screen, or by GDCM failing in the
+// guarded child process, never by our process dying.
 TEST(FuzzRegressions, DicomInputsThatAbortGdcm) {
   expect_refused("dicom", ".dcm", [](const fs::path& p) { dasray::read_dicom(p); });
 }

@@ -170,7 +170,7 @@ class LengthWalk {
     if (explicit_ || in_meta) {
       vr = std::string_view(reinterpret_cast<const char*>(p_ + pos_ + 4), 2);
       if (has_long_length(vr)) {
-        if (pos_ + 12 > size_) return {};
+        if (pos_ + 12 > size_) return stop();  // a header cut short at the end: GDCM decides
         header = 12;
         length = u32(pos_ + 8, little);
       } else {
