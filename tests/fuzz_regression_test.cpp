@@ -11,7 +11,8 @@
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kRegressions = fs::path(__FILE__).parent_path().parent_path() / "fuzz" / "regressions";
+// From DASRAY_TEST_DATA (absolute): __FILE__ is relative when ccache rewrites paths (CCACHE_BASEDIR).
+const fs::path kRegressions = fs::path(DASRAY_TEST_DATA).parent_path().parent_path() / "fuzz" / "regressions";
 
 template <class Read>
 void expect_refused(const std::string& reader, const std::string& extension, Read read) {
