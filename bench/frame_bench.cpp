@@ -51,7 +51,7 @@ double process_cpu_seconds() {
 }
 
 // Args: mode (0 fixed, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
-// SIMD kernels.
+// SIMD kernels, shading from the gradient table.
 void BM_Frame(benchmark::State& state) {
   const Scene& s = scene();
   const TransferFunction tf = make_preset("ct-bone", s.volume);
@@ -62,6 +62,7 @@ void BM_Frame(benchmark::State& state) {
   p.threads = static_cast<int>(state.range(3));
   p.width = p.height = static_cast<int>(state.range(4));
   set_simd_kernels(state.range(5) != 0);
+  p.shade_from_table = state.range(6) != 0;
   std::int64_t samples = 0, frames = 0;
   double cpu = 0;
   for (auto _ : state) {
@@ -81,16 +82,20 @@ void BM_Frame(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Frame)
-    ->ArgNames({"mode", "step100", "skip", "threads", "size", "simd"})
-    ->Args({3, 50, 1, 2, 512, 1})   // DAS (safe), target <= 50 ms
-    ->Args({3, 50, 0, 2, 512, 1})   // DAS, the paper's rule alone
-    ->Args({0, 50, 1, 2, 512, 1})   // fixed 0.5 + ESS + ERT, target <= 70 ms
-    ->Args({0, 50, 0, 2, 512, 1})   // fixed 0.5 + ERT, no skipping
-    ->Args({0, 50, 0, 2, 512, 0})   // the same, scalar sampling
-    ->Args({0, 50, 1, 2, 512, 0})   // fixed 0.5 + ESS + ERT, scalar sampling
-    ->Args({4, 50, 1, 2, 512, 1})   // das-iso, target <= 20 ms
-    ->Args({0, 50, 1, 1, 512, 1})   // scaling: one thread
-    ->Args({0, 50, 1, 2, 256, 1})   // scaling: a quarter of the pixels
+    ->ArgNames({"mode", "step100", "skip", "threads", "size", "simd", "table"})
+    ->Args({3, 50, 1, 2, 512, 1, 1})   // DAS (safe), target <= 50 ms
+    ->Args({3, 50, 0, 2, 512, 1, 1})   // DAS, the paper's rule alone
+    ->Args({3, 50, 0, 2, 512, 1, 0})   // DAS before issue 7: no skipping, shading per sample
+    ->Args({0, 50, 1, 2, 512, 1, 1})   // fixed 0.5 + ESS + ERT, target <= 70 ms
+    ->Args({0, 50, 0, 2, 512, 1, 1})   // fixed 0.5 + ERT, no skipping
+    ->Args({0, 50, 0, 2, 512, 0, 1})   // the same, scalar sampling
+    ->Args({0, 50, 1, 2, 512, 0, 1})   // fixed 0.5 + ESS + ERT, scalar sampling
+    ->Args({0, 50, 1, 2, 512, 0, 0})   // ... and shading from central differences per sample
+    ->Args({0, 50, 0, 2, 512, 0, 0})   // the baseline before issue 7: no ESS, scalar, no table
+    ->Args({4, 50, 1, 2, 512, 1, 1})   // das-iso, target <= 20 ms
+    ->Args({4, 50, 0, 2, 512, 1, 0})   // das-iso before issue 7
+    ->Args({0, 50, 1, 1, 512, 1, 1})   // scaling: one thread
+    ->Args({0, 50, 1, 2, 256, 1, 1})   // scaling: a quarter of the pixels
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(12);
