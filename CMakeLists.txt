@@ -57,7 +57,16 @@ target_link_libraries(dasray PRIVATE gdcmMSFF ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} L
   tinyxml2::tinyxml2)
 
 file(GLOB dasray_cli_sources CONFIGURE_DEPENDS apps/dasray/*.cpp)
+# `dasray bench` without --spec runs bench/specs/default.json and plots with
+# bench/plot_results.py; both are compiled in so the binary needs no source tree. Editing either
+# re-runs the configure step.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bench/specs/default.json DASRAY_DEFAULT_BENCH_SPEC)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bench/plot_results.py DASRAY_PLOT_RESULTS_SCRIPT)
+configure_file(apps/dasray/bench_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/bench_assets.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS bench/specs/default.json bench/plot_results.py)
+set(DASRAY_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_executable(dasray_cli ${dasray_cli_sources})
+target_include_directories(dasray_cli PRIVATE ${DASRAY_GENERATED_INCLUDE_DIR})
 set_target_properties(dasray_cli PROPERTIES OUTPUT_NAME dasray)
 target_link_libraries(dasray_cli PRIVATE dasray CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
 

@@ -13,65 +13,15 @@
 #include "dasray/error.h"
 #include "dasray/image.h"
 #include "dasray/metrics.h"
+#include "metric_names.h"
 
 namespace dasray::cli {
 namespace {
 
-// Every metric, in output order; the first five need only one image.
-const std::vector<std::string> kAllMetrics = {"entropy", "entropy_2d", "contrast", "rms_contrast",
-                                              "sharpness", "mse",        "psnr",     "snr",
-                                              "lcc",       "srocc",      "ssim",     "ms_ssim"};
-const std::vector<std::string> kNoReferenceMetrics(kAllMetrics.begin(), kAllMetrics.begin() + 5);
-
-// "all" or a comma-separated list of names from kAllMetrics; throws argument (exit 2).
-std::vector<std::string> parse_metric_list(const std::string& list) {
-  if (list == "all") return kAllMetrics;
-  std::vector<std::string> names;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    const std::string name = list.substr(start, comma - start);
-    if (std::find(kAllMetrics.begin(), kAllMetrics.end(), name) == kAllMetrics.end())
-      throw Error(ErrorKind::argument, "--metrics: unknown metric '" + name + "', expected 'all' or a list of: " +
-                                           "entropy, entropy_2d, contrast, rms_contrast, sharpness, mse, psnr, " +
-                                           "snr, lcc, srocc, ssim, ms_ssim");
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-    start = comma + 1;
-  }
-  return names;
-}
-
-double no_reference_metric(const std::string& name, const GrayImage& image) {
-  if (name == "entropy") return entropy(image);
-  if (name == "entropy_2d") return entropy_2d(image);
-  if (name == "contrast") return contrast(image);
-  if (name == "rms_contrast") return rms_contrast(image);
-  return sharpness(image);
-}
-
-// No-reference metrics describe the test image b; pointwise ones honour `mask`.
-double compare_metric(const std::string& name, const GrayImage& a, const GrayImage& b, const Mask* mask) {
-  if (name == "mse") return mse(a, b, mask);
-  if (name == "psnr") return psnr(a, b, mask);
-  if (name == "snr") return snr(a, b, mask);
-  if (name == "lcc") return lcc(a, b, mask);
-  if (name == "srocc") return srocc(a, b, mask);
-  if (name == "ssim") return ssim(a, b);
-  if (name == "ms_ssim") return ms_ssim(a, b);
-  return no_reference_metric(name, b);
-}
-
-// JSON has no infinity or NaN: +-inf become the strings "inf" / "-inf", undefined becomes null.
-nlohmann::ordered_json json_value(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
 void print_results(const std::vector<std::pair<std::string, double>>& results, bool json) {
   if (json) {
     nlohmann::ordered_json object = nlohmann::ordered_json::object();  // keys in output order
-    for (const auto& [name, value] : results) object[name] = json_value(value);
+    for (const auto& [name, value] : results) object[name] = json_metric_value(value);
     std::printf("%s\n", object.dump().c_str());
     return;
   }
@@ -136,7 +86,7 @@ void add_metrics_command(CLI::App& app, Action& action) {
     action = [path, json] {
       const GrayImage image = to_gray(read_png(*path));
       std::vector<std::pair<std::string, double>> results;
-      for (const std::string& name : kNoReferenceMetrics) results.emplace_back(name, no_reference_metric(name, image));
+      for (const std::string& name : no_reference_metric_names()) results.emplace_back(name, no_reference_metric(name, image));
       print_results(results, *json);
       return 0;
     };

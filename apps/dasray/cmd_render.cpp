@@ -2,7 +2,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "dasray/error.h"
 #include "dasray/image.h"
 #include "dasray/render.h"
+#include "render_settings.h"
 #include "view_presets.h"
 #include "volume_source.h"
 
@@ -23,9 +23,7 @@ struct RenderOptions {
   std::string filter = "trilinear";
   std::string step_gradient = "nearest";
   std::string distance = "none";
-  std::string preset;
-  std::string tf_file;
-  double window = 0, level = 0;
+  TransferChoice tf;
   std::string size = "512x512";
   std::string output = "dasray.png";
   std::string float_output;
@@ -44,17 +42,6 @@ std::pair<int, int> parse_size(const std::string& text) {
   return {w, h};
 }
 
-// CT presets need Hounsfield units; anything else gets the adaptive grey ramp.
-std::string default_preset(const Volume& volume) {
-  return volume.value_min() <= -900 && volume.value_max() >= 300 ? "ct-bone" : "gray";
-}
-
-TransferFunction choose_transfer_function(const RenderOptions& o, const Volume& volume) {
-  if (!o.tf_file.empty()) return load_transfer_function(o.tf_file);
-  if (o.window > 0) return make_window(o.level, o.window);
-  return make_preset(o.preset.empty() ? default_preset(volume) : o.preset, volume);
-}
-
 void print_stats(const RenderStats& s, double load_ms) {
   std::printf("rays %lld  samples %lld  samples/ray %.1f  early-terminated %lld  threads %d\n",
               static_cast<long long>(s.rays), static_cast<long long>(s.samples), s.samples_per_ray(),
@@ -65,25 +52,15 @@ void print_stats(const RenderStats& s, double load_ms) {
 
 nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOptions& o, const Volume& v,
                           const std::string& tf_name) {
-  return {{"rays", s.rays},
-          {"pixels", s.pixels},
-          {"samples", s.samples},
-          {"samples_per_ray", s.samples_per_ray()},
-          {"terminated_early", s.terminated_early},
-          {"bisection_iterations", s.bisection_iterations},
-          {"isovalue", s.isovalue},
-          {"threads", s.threads},
-          {"mode", o.mode},
-          {"step", o.params.step_voxels},
-          {"transfer_function", tf_name},
-          {"dims", {v.dims().x, v.dims().y, v.dims().z}},
-          {"output", o.output},
-          {"times_ms",
-           {{"load", load_ms},
-            {"preprocess", s.times.preprocess_ms},
-            {"sampling", s.times.sampling_ms},
-            {"drawing", s.times.drawing_ms},
-            {"total", s.times.total_ms}}}};
+  nlohmann::json j = render_counters_json(s);
+  j["mode"] = o.mode;
+  j["step"] = o.params.step_voxels;
+  j["transfer_function"] = tf_name;
+  j["dims"] = {v.dims().x, v.dims().y, v.dims().z};
+  j["output"] = o.output;
+  j["times_ms"] = stage_times_json(s.times);
+  j["times_ms"]["load"] = load_ms;
+  return j;
 }
 
 int run_render(RenderOptions& o) {
@@ -91,13 +68,10 @@ int run_render(RenderOptions& o) {
   RenderParams& p = o.params;
   p.width = width;
   p.height = height;
-  p.mode = std::map<std::string, RenderMode>{{"fixed", RenderMode::fixed}, {"mip", RenderMode::mip},
-                                             {"iso", RenderMode::iso},     {"das", RenderMode::das},
-                                             {"das-iso", RenderMode::das_iso}}
-               .at(o.mode);
-  p.das.step_gradient = o.step_gradient == "trilinear" ? Filter::trilinear : Filter::nearest;
+  p.mode = parse_render_mode(o.mode, "--mode");
+  p.das.step_gradient = parse_filter(o.step_gradient, "--step-gradient");
   p.distance.fn = parse_distance_function(o.distance);
-  p.filter = o.filter == "nearest" ? Filter::nearest : Filter::trilinear;
+  p.filter = parse_filter(o.filter, "--filter");
   p.jitter = !o.no_jitter;
   p.early_termination = !o.no_early_termination;
   p.shading.enabled = !o.no_shading;
@@ -108,7 +82,7 @@ int run_render(RenderOptions& o) {
   const Volume volume = o.source.load();
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  const TransferFunction tf = choose_transfer_function(o, volume);
+  const TransferFunction tf = choose_transfer_function(o.tf, volume);
   const RenderResult result = render(volume, tf, p);
 
   write_png(o.output, to_rgb8(result.image));
@@ -132,7 +106,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--mode", o->mode,
                   "fixed (Levoy compositing), mip, iso (first-hit isosurface), das (dynamic adaptive sampling), "
                   "das-iso (first DAS crossing)")
-      ->check(CLI::IsMember({"fixed", "mip", "iso", "das", "das-iso"}));
+      ->check(CLI::IsMember(render_mode_names()));
   cmd->add_option("--d1", o->params.das.d1, "DAS smallest step D1 (voxels)")->check(CLI::Range(0.001, 64.0));
   cmd->add_option("--d2", o->params.das.d2, "DAS largest step D2 (voxels)")->check(CLI::Range(0.001, 64.0));
   cmd->add_option("--d-material", o->params.das.d_material,
@@ -157,10 +131,10 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"nearest", "trilinear"}));
   cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
       ->check(CLI::IsMember({"trilinear", "nearest"}));
-  cmd->add_option("--preset", o->preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
-  cmd->add_option("--tf", o->tf_file, "Transfer function JSON file");
-  cmd->add_option("--window", o->window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
-  cmd->add_option("--level", o->level, "Grey window centre (data units)");
+  cmd->add_option("--preset", o->tf.preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
+  cmd->add_option("--tf", o->tf.tf_file, "Transfer function JSON file");
+  cmd->add_option("--window", o->tf.window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
+  cmd->add_option("--level", o->tf.level, "Grey window centre (data units)");
   add_view_option(*cmd, o->view);
   cmd->add_option("--azimuth", o->params.camera.azimuth_deg,
                   "Degrees about the up axis (0 = anterior view, 90 = from the patient's left); with --view, added to it");

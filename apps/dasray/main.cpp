@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   dasray::cli::add_info_command(app, action);
   dasray::cli::add_compare_command(app, action);
   dasray::cli::add_metrics_command(app, action);
+  dasray::cli::add_bench_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,304 @@
+#include "bench_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "dasray/error.h"
+#include "dasray/gradient_table.h"
+#include "dasray/image.h"
+#include "dasray/metrics.h"
+#include "metric_names.h"
+#include "volume_source.h"
+
+namespace dasray::cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double proc_status_mib(const std::string& field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(field + ":", 0) == 0) {
+      std::istringstream fields(line.substr(field.size() + 1));
+      double kib = NAN;
+      fields >> kib;
+      return kib / 1024.0;
+    }
+  return NAN;
+}
+
+// "1m05s", "42s"; "?" before anything has been timed.
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  const long s = std::lround(seconds);
+  char buffer[32];
+  if (s >= 60)
+    std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buffer, sizeof buffer, "%lds", s);
+  return buffer;
+}
+
+// "[ 3/40] cranium/anterior/das: ETA 2m10s" on stderr. The ETA assumes the items left cost
+// what the finished ones did on average.
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), start_(Clock::now()) {}
+  void begin(const std::string& what) {
+    const double elapsed_s = ms_since(start_) / 1000.0;
+    const double eta = done_ > 0 ? elapsed_s / done_ * (total_ - done_) : NAN;
+    const int width = static_cast<int>(std::to_string(total_).size());
+    std::fprintf(stderr, "[%*d/%d] %s: ETA %s\n", width, done_ + 1, total_, what.c_str(), duration_text(eta).c_str());
+    std::fflush(stderr);
+  }
+  void end() { ++done_; }
+  double elapsed_s() const { return ms_since(start_) / 1000.0; }
+
+ private:
+  int total_, done_ = 0;
+  Clock::time_point start_;
+};
+
+struct TimeSummary {
+  json median, min, max;
+};
+
+TimeSummary summarise(const std::vector<StageTimes>& runs) {
+  TimeSummary s;
+  const auto field = [&](double StageTimes::*member, const char* key) {
+    std::vector<double> v;
+    for (const StageTimes& t : runs) v.push_back(t.*member);
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    s.median[key] = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    s.min[key] = v.front();
+    s.max[key] = v.back();
+  };
+  field(&StageTimes::preprocess_ms, "preprocess");
+  field(&StageTimes::sampling_ms, "sampling");
+  field(&StageTimes::drawing_ms, "drawing");
+  field(&StageTimes::total_ms, "total");
+  return s;
+}
+
+// |reference - image| of the luma, times `gain`, clamped to 255: a gray PNG.
+Image8 difference_image(const GrayImage& reference, const GrayImage& image, double gain) {
+  Image8 out{reference.width, reference.height, 1, {}};
+  out.pixels.resize(reference.values.size());
+  for (std::size_t i = 0; i < reference.values.size(); ++i)
+    out.pixels[i] = static_cast<std::uint8_t>(
+        std::clamp(std::lround(std::abs(reference.values[i] - image.values[i]) * gain), 0L, 255L));
+  return out;
+}
+
+json quality_json(const GrayImage& reference, const GrayImage& image) {
+  json j;
+  for (const std::string& name : all_metric_names()) j[name] = json_metric_value(compare_metric(name, reference, image, nullptr));
+  return j;
+}
+
+json no_reference_json(const GrayImage& image) {
+  json j;
+  for (const std::string& name : no_reference_metric_names()) j[name] = json_metric_value(no_reference_metric(name, image));
+  return j;
+}
+
+struct Prepared {
+  const BenchDataset* dataset;
+  Volume volume;
+  TransferFunction tf;
+  GradientTable gradients;
+  double load_ms = 0, gradient_table_ms = 0;
+};
+
+RenderParams params_for(const BenchConfig& config, const BenchSpec& spec, const BenchDataset& d, const BenchView& v) {
+  RenderParams p = config.params;
+  p.width = spec.width;
+  p.height = spec.height;
+  p.camera = v.camera;
+  p.threads = spec.threads;
+  if (std::isnan(p.isovalue)) p.isovalue = d.isovalue;
+  return p;
+}
+
+json settings_summary(const RenderParams& p) {
+  return {{"mode", render_mode_name(p.mode)},
+          {"step", p.step_voxels},
+          {"filter", filter_name(p.filter)},
+          {"distance", std::string(distance_function_name(p.distance.fn))},
+          {"early_termination", p.early_termination},
+          {"enhance", p.enhance},
+          {"d1", p.das.d1},
+          {"d2", p.das.d2},
+          {"d_material", p.das.d_material}};
+}
+
+// One config on one dataset+view: warm-up renders, then `repeats` timed ones; the last image is kept.
+json run_config(const BenchConfig& config, const RenderParams& p, const BenchSpec& spec, const Prepared& data,
+                RenderResult* kept) {
+  const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
+  for (int i = 0; i < spec.warmup; ++i) render(data.volume, data.tf, p, table);
+  const double resident_before = resident_memory_mib();
+  const bool reset = reset_peak_memory();
+  std::vector<StageTimes> times;
+  for (int i = 0; i < spec.repeats; ++i) {
+    *kept = RenderResult{};  // free the last image first, so the peak is one render's
+    *kept = render(data.volume, data.tf, p, table);
+    times.push_back(kept->stats.times);
+  }
+  const double peak = peak_memory_mib();
+  const TimeSummary t = summarise(times);
+  json record = render_counters_json(kept->stats);
+  record.update(settings_summary(p));
+  record["config"] = config.name;
+  record["settings"] = config.settings;
+  record["transfer_function"] = data.tf.name();
+  record["times_ms"] = t.median;
+  record["times_ms_min"] = t.min;
+  record["times_ms_max"] = t.max;
+  record["repeats"] = spec.repeats;
+  record["warmup"] = spec.warmup;
+  const bool das = p.mode == RenderMode::das || p.mode == RenderMode::das_iso;
+  // Built once per dataset outside the timed renders (an enhanced copy builds its own, inside).
+  record["gradient_table_ms"] = das && !p.enhance ? data.gradient_table_ms : 0.0;
+  const auto rays = double(std::max<std::int64_t>(kept->stats.rays, 1));
+  record["terminated_early_fraction"] = double(kept->stats.terminated_early) / rays;
+  record["bisection_iterations_per_ray"] = double(kept->stats.bisection_iterations) / rays;
+  record["peak_memory_mib"] = reset ? json(peak) : json(nullptr);
+  record["render_memory_mib"] = reset ? json(peak - resident_before) : json(nullptr);
+  return record;
+}
+
+bool dataset_present(const BenchDataset& d) {
+  std::error_code ec;
+  return !d.phantom.empty() || (!d.path.empty() && std::filesystem::exists(d.path, ec));
+}
+
+std::string dataset_source(const BenchDataset& d) {
+  return d.phantom.empty() ? d.path.string() : "phantom " + d.phantom + " " + std::to_string(d.phantom_size);
+}
+
+void prepare(Prepared& data, const BenchDataset& d) {
+  VolumeSource source;
+  source.input = d.path.string();
+  source.phantom = d.phantom;
+  source.phantom_size = d.phantom_size;
+  const auto load_start = Clock::now();
+  data.volume = source.load();
+  data.load_ms = ms_since(load_start);
+  data.tf = choose_transfer_function(d.tf, data.volume);
+  const auto table_start = Clock::now();
+  data.gradients = GradientTable(data.volume);
+  data.gradient_table_ms = ms_since(table_start);
+}
+
+json dataset_json(const BenchDataset& d, const Prepared* data) {
+  json j = {{"name", d.name}, {"source", dataset_source(d)}, {"table", d.table}, {"note", d.note}};
+  if (!data) {
+    j["skipped"] = true;
+    return j;
+  }
+  const Volume& v = data->volume;
+  j["skipped"] = false;
+  j["dims"] = {v.dims().x, v.dims().y, v.dims().z};
+  j["spacing_mm"] = {v.spacing_mm().x, v.spacing_mm().y, v.spacing_mm().z};
+  j["value_range"] = {v.value_min(), v.value_max()};
+  j["transfer_function"] = data->tf.name();
+  j["load_ms"] = data->load_ms;
+  j["gradient_table_ms"] = data->gradient_table_ms;
+  j["gradient_table_mib"] = double(data->gradients.bytes()) / (1024.0 * 1024.0);
+  return j;
+}
+
+}  // namespace
+
+double peak_memory_mib() { return proc_status_mib("VmHWM"); }
+double resident_memory_mib() { return proc_status_mib("VmRSS"); }
+
+bool reset_peak_memory() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  out.flush();
+  return bool(out);
+}
+
+json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
+  // Fail on a missing dataset before rendering anything; optional ones are skipped loudly.
+  std::vector<const BenchDataset*> present;
+  json datasets = json::array();
+  for (const BenchDataset& d : spec.datasets) {
+    if (dataset_present(d)) {
+      present.push_back(&d);
+    } else if (d.optional) {
+      std::fprintf(stderr, "dasray bench: skipping dataset '%s': %s not found\n", d.name.c_str(),
+                   d.path.empty() ? "the shared data folder (../shared/data or $DASRAY_SHARED_DATA) was"
+                                  : d.path.string().c_str());
+      datasets.push_back(dataset_json(d, nullptr));
+    } else {
+      throw Error(ErrorKind::io, "dataset '" + d.name + "': " +
+                                     (d.path.empty() ? "no shared data folder (../shared/data or $DASRAY_SHARED_DATA)"
+                                                     : d.path.string() + " not found"));
+    }
+  }
+  const int per_view = 1 + static_cast<int>(spec.configs.size());
+  Progress progress(static_cast<int>(present.size() * spec.views.size()) * per_view);
+  json runs = json::array();
+  for (const BenchDataset* d : present) {
+    Prepared data{d, {}, {}, {}, 0, 0};
+    prepare(data, *d);
+    datasets.push_back(dataset_json(*d, &data));
+    for (const BenchView& view : spec.views) {
+      const std::filesystem::path images = out_dir / "images" / d->name / view.name;
+      std::filesystem::create_directories(images);
+      const std::string prefix = d->name + "/" + view.name + "/";
+      const std::string relative = "images/" + prefix;
+
+      progress.begin(prefix + "reference");
+      const RenderParams ref_params = params_for(spec.reference, spec, *d, view);
+      const RenderResult ref = render(data.volume, data.tf, ref_params, &data.gradients);
+      const Image8 ref_rgb = to_rgb8(ref.image);
+      write_png(images / "reference.png", ref_rgb);
+      const GrayImage ref_gray = to_gray(ref_rgb);
+      json ref_record = render_counters_json(ref.stats);
+      ref_record.update(settings_summary(ref_params));
+      ref_record.update({{"dataset", d->name}, {"view", view.name}, {"config", "reference"}, {"reference", true},
+                         {"settings", spec.reference.settings}, {"transfer_function", data.tf.name()},
+                         {"times_ms", stage_times_json(ref.stats.times)}, {"output", relative + "reference.png"}});
+      ref_record.update(no_reference_json(ref_gray));
+      runs.push_back(ref_record);
+      progress.end();
+
+      for (const BenchConfig& config : spec.configs) {
+        progress.begin(prefix + config.name);
+        RenderResult result;
+        json record = run_config(config, params_for(config, spec, *d, view), spec, data, &result);
+        const Image8 rgb = to_rgb8(result.image);
+        const GrayImage gray = to_gray(rgb);
+        write_png(images / (config.name + ".png"), rgb);
+        write_png(images / (config.name + "_diff.png"), difference_image(ref_gray, gray, spec.difference_gain));
+        record.update({{"dataset", d->name}, {"view", view.name}, {"reference", false},
+                       {"output", relative + config.name + ".png"},
+                       {"difference_image", relative + config.name + "_diff.png"},
+                       {"difference_gain", spec.difference_gain}});
+        record.update(quality_json(ref_gray, gray));
+        runs.push_back(record);
+        progress.end();
+      }
+    }
+  }
+  std::fprintf(stderr, "dasray bench: %zu renders measured in %s\n", runs.size(),
+               duration_text(progress.elapsed_s()).c_str());
+  return {{"datasets", datasets}, {"runs", runs}};
+}
+
+}  // namespace dasray::cli
