@@ -22,3 +22,9 @@ foreach(file ${test_files})
   get_filename_component(name ${file} NAME_WE)
   dasray_add_test(${name})
 endforeach()
+
+# The bench spec parser lives in the CLI (apps/dasray); its test compiles the sources it needs.
+target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_spec.cpp
+  ${PROJECT_SOURCE_DIR}/apps/dasray/render_settings.cpp)
+target_include_directories(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray ${DASRAY_GENERATED_INCLUDE_DIR})
+target_compile_definitions(bench_spec_test PRIVATE DASRAY_BENCH_SPECS="${PROJECT_SOURCE_DIR}/bench/specs")

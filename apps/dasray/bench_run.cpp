@@ -234,16 +234,18 @@ bool reset_peak_memory() {
 
 json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
   // Fail on a missing dataset before rendering anything; optional ones are skipped loudly.
-  std::vector<const BenchDataset*> present;
-  json datasets = json::array();
-  for (const BenchDataset& d : spec.datasets) {
+  std::vector<std::size_t> present;
+  json datasets = json::array();  // in the spec's order, skipped ones included
+  for (std::size_t i = 0; i < spec.datasets.size(); ++i) {
+    const BenchDataset& d = spec.datasets[i];
+    datasets.push_back(nullptr);
     if (dataset_present(d)) {
-      present.push_back(&d);
+      present.push_back(i);
     } else if (d.optional) {
       std::fprintf(stderr, "dasray bench: skipping dataset '%s': %s not found\n", d.name.c_str(),
                    d.path.empty() ? "the shared data folder (../shared/data or $DASRAY_SHARED_DATA) was"
                                   : d.path.string().c_str());
-      datasets.push_back(dataset_json(d, nullptr));
+      datasets[i] = dataset_json(d, nullptr);
     } else {
       throw Error(ErrorKind::io, "dataset '" + d.name + "': " +
                                      (d.path.empty() ? "no shared data folder (../shared/data or $DASRAY_SHARED_DATA)"
@@ -253,10 +255,11 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
   const int per_view = 1 + static_cast<int>(spec.configs.size());
   Progress progress(static_cast<int>(present.size() * spec.views.size()) * per_view);
   json runs = json::array();
-  for (const BenchDataset* d : present) {
+  for (const std::size_t index : present) {
+    const BenchDataset* d = &spec.datasets[index];
     Prepared data{d, {}, {}, {}, 0, 0};
     prepare(data, *d);
-    datasets.push_back(dataset_json(*d, &data));
+    datasets[index] = dataset_json(*d, &data);
     for (const BenchView& view : spec.views) {
       const std::filesystem::path images = out_dir / "images" / d->name / view.name;
       std::filesystem::create_directories(images);

@@ -155,7 +155,7 @@ BenchConfig parse_config(const json& object, RenderParams base, const std::strin
     const auto& keys = config_keys();
     const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
     if (it == keys.end())
-      fail(where, "unknown key \"" + key + "\", expected name or one of " + joined(config_key_names()));
+      fail(where, "unknown key \"" + key + "\", expected name, description or one of " + joined(config_key_names()));
     it->second(value, config.params, where + "." + key);
     config.settings[key] = value;
   }
