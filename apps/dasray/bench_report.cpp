@@ -68,6 +68,10 @@ json compare_one(const json& das, const std::vector<json>& base) {
   }
   const auto log_lerp = [&](double a, double b) { return std::exp(lerp(std::log(a), std::log(b), f)); };
   const double fixed_ms = log_lerp(total_ms(*lo), total_ms(*hi));
+  const double fixed_cpu_ms = log_lerp(num(*lo, "cpu_ms"), num(*hi, "cpu_ms"));
+  c["das_cpu_ms"] = num(das, "cpu_ms");
+  c["fixed_cpu_ms"] = fixed_cpu_ms;
+  c["speedup_cpu"] = fixed_cpu_ms / num(das, "cpu_ms");
   c["fixed_ms"] = fixed_ms;
   c["fixed_step"] = log_lerp(num(*lo, "step"), num(*hi, "step"));
   c["fixed_samples_per_ray"] = log_lerp(num(*lo, "samples_per_ray"), num(*hi, "samples_per_ray"));
@@ -141,6 +145,8 @@ std::string equal_psnr_table(const json& comparisons) {
                 {"fixed samples/ray", [](const json& c) { return fmt(num(c, "fixed_samples_per_ray")); }},
                 {"fixed ms", [](const json& c) { return fmt(num(c, "fixed_ms")); }},
                 {"speed-up", speedup_text},
+                {"speed-up in CPU time",
+                 [](const json& c) { return c.contains("speedup_cpu") ? fmt(num(c, "speedup_cpu"), "%.2f") + "×" : "–"; }},
                 {"speed-up incl. gradient table",
                  [](const json& c) { return c.contains("speedup") ? fmt(num(c, "speedup_with_table"), "%.2f") + "×" : "–"; }}});
 }
@@ -167,6 +173,7 @@ std::string view_section(const json& runs, const std::string& dataset, const std
                         [](const json& r) {
                           return fmt(num(r["times_ms_min"], "total")) + "–" + fmt(num(r["times_ms_max"], "total"));
                         }},
+                       {"CPU ms", [](const json& r) { return fmt(num(r, "cpu_ms")); }},
                        {"samples/ray", [](const json& r) { return fmt(num(r, "samples_per_ray")); }},
                        {"early-terminated", [](const json& r) { return fmt(100 * num(r, "terminated_early_fraction"), "%.0f %%"); }},
                        {"peak MiB", [](const json& r) { return fmt(num(r, "peak_memory_mib"), "%.0f"); }}});
@@ -222,7 +229,8 @@ std::string bench_report_markdown(const json& results) {
   md += "## DAS against fixed-step sampling at equal PSNR\n\n";
   md += "The fixed-step time at DAS's PSNR is interpolated between the two fixed-step runs whose PSNRs bracket it "
         "(linear in PSNR on log time). `>`/`<`: DAS's PSNR is outside the fixed steps tested, so the nearest one "
-        "bounds the speed-up. Speed-up > 1 means DAS is faster.\n\n";
+        "bounds the speed-up. Speed-up > 1 means DAS is faster. The CPU-time column uses the process's CPU time per "
+        "render (all threads), which other users of a shared machine disturb less than wall time.\n\n";
   md += equal_psnr_table(results["equal_psnr"]);
   md += "## Per dataset and view\n\n";
   for (const json& d : results["datasets"]) {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "dasray/error.h"
 #include "dasray/gradient_table.h"
 #include "dasray/image.h"
@@ -22,6 +24,15 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU seconds (user + system, all threads) this process has used: unlike wall time, other
+// users of a shared machine barely move it.
+double process_cpu_ms() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto ms = [](const timeval& t) { return t.tv_sec * 1e3 + t.tv_usec * 1e-3; };
+  return ms(usage.ru_utime) + ms(usage.ru_stime);
 }
 
 double proc_status_mib(const std::string& field) {
@@ -69,6 +80,14 @@ class Progress {
   Clock::time_point start_;
 };
 
+// The median of `v` (sorted in place); NaN when empty.
+double median(std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 struct TimeSummary {
   json median, min, max;
 };
@@ -78,9 +97,7 @@ TimeSummary summarise(const std::vector<StageTimes>& runs) {
   const auto field = [&](double StageTimes::*member, const char* key) {
     std::vector<double> v;
     for (const StageTimes& t : runs) v.push_back(t.*member);
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    s.median[key] = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    s.median[key] = median(v);
     s.min[key] = v.front();
     s.max[key] = v.back();
   };
@@ -151,9 +168,12 @@ json run_config(const BenchConfig& config, const RenderParams& p, const BenchSpe
   const double resident_before = resident_memory_mib();
   const bool reset = reset_peak_memory();
   std::vector<StageTimes> times;
+  std::vector<double> cpu_ms;
   for (int i = 0; i < spec.repeats; ++i) {
     *kept = RenderResult{};  // free the last image first, so the peak is one render's
+    const double cpu_start = process_cpu_ms();
     *kept = render(data.volume, data.tf, p, table);
+    cpu_ms.push_back(process_cpu_ms() - cpu_start);
     times.push_back(kept->stats.times);
   }
   const double peak = peak_memory_mib();
@@ -166,6 +186,7 @@ json run_config(const BenchConfig& config, const RenderParams& p, const BenchSpe
   record["times_ms"] = t.median;
   record["times_ms_min"] = t.min;
   record["times_ms_max"] = t.max;
+  record["cpu_ms"] = median(cpu_ms);
   record["repeats"] = spec.repeats;
   record["warmup"] = spec.warmup;
   const bool das = p.mode == RenderMode::das || p.mode == RenderMode::das_iso;
