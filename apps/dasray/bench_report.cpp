@@ -151,6 +151,38 @@ std::string equal_psnr_table(const json& comparisons) {
                  [](const json& c) { return c.contains("speedup") ? fmt(num(c, "speedup_with_table"), "%.2f") + "×" : "–"; }}});
 }
 
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// One plain sentence per time measure on DAS with default parameters (settings: only "mode").
+std::string verdict(const json& comparisons, const json& runs) {
+  std::vector<std::string> das_defaults;
+  for (const json& r : runs)
+    if (is_plain_das(r) && r["settings"].size() == 1) das_defaults.push_back(r["config"]);
+  std::string md;
+  for (const auto& [key, label] : {std::pair<const char*, const char*>{"speedup", "wall time"},
+                                   std::pair<const char*, const char*>{"speedup_cpu", "CPU time"}}) {
+    std::vector<double> speedups;
+    int faster = 0;
+    for (const json& c : comparisons)
+      if (c.contains(key) && std::find(das_defaults.begin(), das_defaults.end(), c["config"]) != das_defaults.end()) {
+        speedups.push_back(num(c, key));
+        faster += num(c, key) > 1;
+      }
+    if (speedups.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(speedups.begin(), speedups.end());
+    const std::string answer = faster == int(speedups.size()) ? "**Yes**" : faster == 0 ? "**No**" : "**Mixed**";
+    md += "- " + answer + " by " + label + ": DAS with default parameters is faster than fixed-step sampling at equal PSNR in " +
+          std::to_string(faster) + " of " + std::to_string(speedups.size()) + " dataset/views; speed-up " +
+          fmt(*lo, "%.2f") + "×–" + fmt(*hi, "%.2f") + "×, median " + fmt(median_of(speedups), "%.2f") +
+          "× (gradient table not counted).\n";
+  }
+  return md.empty() ? "" : md + "\n";
+}
+
 std::string view_section(const json& runs, const std::string& dataset, const std::string& view) {
   std::vector<json> all, tested, distance;
   for (const json& r : runs)
@@ -213,7 +245,10 @@ std::string bench_report_markdown(const json& results) {
   md += "- spec: `" + results.value("spec", std::string("built-in")) + "`\n";
   md += "- command: `" + results.value("command", std::string()) + "`\n";
   md += "- machine: " + results["machine"].value("cpu", std::string("?")) + ", " +
-        std::to_string(results["machine"].value("hardware_threads", 0)) + " hardware threads\n";
+        std::to_string(results["machine"].value("hardware_threads", 0)) + " hardware threads; load average (1, 5, 15 min) " +
+        results["machine"].value("load_average_before", std::string("?")) + " before, " +
+        results["machine"].value("load_average_after", std::string("?")) + " after\n";
+  md += "- date: " + results.value("date", std::string("?")) + "\n";
   md += "- images " + std::to_string(results.value("width", 0)) + "×" + std::to_string(results.value("height", 0)) +
         "; times are medians (min–max shown) of " + std::to_string(results.value("repeats", 0)) + " renders after " +
         std::to_string(results.value("warmup", 0)) + " warm-up render(s)\n";
@@ -231,6 +266,7 @@ std::string bench_report_markdown(const json& results) {
         "(linear in PSNR on log time). `>`/`<`: DAS's PSNR is outside the fixed steps tested, so the nearest one "
         "bounds the speed-up. Speed-up > 1 means DAS is faster. The CPU-time column uses the process's CPU time per "
         "render (all threads), which other users of a shared machine disturb less than wall time.\n\n";
+  md += verdict(results["equal_psnr"], runs);
   md += equal_psnr_table(results["equal_psnr"]);
   md += "## Per dataset and view\n\n";
   for (const json& d : results["datasets"]) {

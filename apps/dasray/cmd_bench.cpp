@@ -51,6 +51,14 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
+// "0.52 0.61 0.70": other users of the machine, which wall times depend on.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return in ? one + " " + five + " " + fifteen : "unknown";
+}
+
 std::string utc_now() {
   const std::time_t now = std::time(nullptr);
   char buffer[32];
@@ -117,12 +125,14 @@ int run_bench_command(const BenchOptions& o) {
   if (ec || !fs::is_directory(out_dir))
     throw Error(ErrorKind::io, out_dir.string() + ": cannot create the output folder");
 
+  const std::string load_before = load_average();
   json results = run_bench(spec, out_dir);
   results["spec"] = o.spec.empty() ? "built-in bench/specs/default.json" : o.spec;
   results["command"] = command_line(o);
   results["date"] = utc_now();
   results["machine"] = {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()},
-                        {"render_threads", spec.threads}};
+                        {"render_threads", spec.threads},
+                        {"load_average_before", load_before}, {"load_average_after", load_average()}};
   results["width"] = spec.width;
   results["height"] = spec.height;
   results["repeats"] = spec.repeats;
