@@ -180,6 +180,18 @@ std::string verdict(const json& comparisons, const json& runs) {
           fmt(*lo, "%.2f") + "×–" + fmt(*hi, "%.2f") + "×, median " + fmt(median_of(speedups), "%.2f") +
           "× (gradient table not counted).\n";
   }
+  // Samples per ray at equal PSNR: the algorithm's claim, independent of what a sample costs.
+  std::vector<double> ratios;
+  for (const json& c : comparisons)
+    if (c.contains("fixed_samples_per_ray") && c.value("bound", "") == "none" &&
+        std::find(das_defaults.begin(), das_defaults.end(), c["config"]) != das_defaults.end())
+      ratios.push_back(num(c, "fixed_samples_per_ray") / num(c, "das_samples_per_ray"));
+  if (!ratios.empty()) {
+    const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+    md += "- By samples per ray: at DAS's PSNR, fixed-step sampling takes " + fmt(*lo, "%.2f") + "×–" +
+          fmt(*hi, "%.2f") + "× as many samples per ray as DAS with default parameters (median " +
+          fmt(median_of(ratios), "%.2f") + "×). Time speed-ups are smaller because a DAS sample costs more.\n";
+  }
   return md.empty() ? "" : md + "\n";
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include "dasray/error.h"
@@ -165,8 +166,8 @@ json run_config(const BenchConfig& config, const RenderParams& p, const BenchSpe
                 RenderResult* kept) {
   const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
   for (int i = 0; i < spec.warmup; ++i) render(data.volume, data.tf, p, table);
-  const double resident_before = resident_memory_mib();
   const bool reset = reset_peak_memory();
+  const double resident_before = resident_memory_mib();
   std::vector<StageTimes> times;
   std::vector<double> cpu_ms;
   for (int i = 0; i < spec.repeats; ++i) {
@@ -247,6 +248,8 @@ double peak_memory_mib() { return proc_status_mib("VmHWM"); }
 double resident_memory_mib() { return proc_status_mib("VmRSS"); }
 
 bool reset_peak_memory() {
+  // Hand freed heap back first: glibc keeps it resident, which would hide a render's own peak.
+  malloc_trim(0);
   std::ofstream out("/proc/self/clear_refs");
   out << "5";
   out.flush();
