@@ -45,8 +45,10 @@ TEST(CliBench, RunsATinySpecAndWritesEveryOutput) {
                        &text))
       << text;
   EXPECT_NE(text.find("skipping dataset 'absent'"), std::string::npos) << text;  // optional and missing
-  EXPECT_NE(text.find("[1/4] ball/front/reference: ETA"), std::string::npos) << text;
-  EXPECT_NE(text.find("[4/4] ball/front/fixed-0.25: ETA"), std::string::npos) << text;
+  // The reference, then the three configs taking turns for each of the two repeats.
+  EXPECT_NE(text.find("[1/7] ball/front/reference: ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("[2/7] ball/front/das (repeat 1/2): ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("[7/7] ball/front/fixed-0.25 (repeat 2/2): ETA"), std::string::npos) << text;
 
   const json r = read_json(out / "results.json");
   ASSERT_EQ(r["runs"].size(), 4u);  // the reference + three configs

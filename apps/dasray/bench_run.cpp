@@ -9,6 +9,7 @@
 
 #include <malloc.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include "dasray/error.h"
 #include "dasray/gradient_table.h"
@@ -70,15 +71,20 @@ class Progress {
     const double elapsed_s = ms_since(start_) / 1000.0;
     const double eta = done_ > 0 ? elapsed_s / done_ * (total_ - done_) : NAN;
     const int width = static_cast<int>(std::to_string(total_).size());
-    std::fprintf(stderr, "[%*d/%d] %s: ETA %s\n", width, done_ + 1, total_, what.c_str(), duration_text(eta).c_str());
+    // A terminal gets one line rewritten in place; a log gets a line per render.
+    std::fprintf(stderr, "%s[%*d/%d] %s: ETA %s%s", tty_ ? "\r\033[K" : "", width, done_ + 1, total_, what.c_str(),
+                 duration_text(eta).c_str(), tty_ ? "" : "\n");
     std::fflush(stderr);
   }
-  void end() { ++done_; }
+  void end() {
+    if (++done_ == total_ && tty_) std::fprintf(stderr, "\n");
+  }
   double elapsed_s() const { return ms_since(start_) / 1000.0; }
 
  private:
   int total_, done_ = 0;
   Clock::time_point start_;
+  bool tty_ = isatty(STDERR_FILENO) != 0;
 };
 
 // The median of `v` (sorted in place); NaN when empty.
@@ -161,43 +167,79 @@ json settings_summary(const RenderParams& p) {
           {"d_material", p.das.d_material}};
 }
 
-// One config on one dataset+view: warm-up renders, then `repeats` timed ones; the last image is kept.
-json run_config(const BenchConfig& config, const RenderParams& p, const BenchSpec& spec, const Prepared& data,
-                RenderResult* kept) {
-  const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
-  for (int i = 0; i < spec.warmup; ++i) render(data.volume, data.tf, p, table);
-  const bool reset = reset_peak_memory();
-  const double resident_before = resident_memory_mib();
+// One config on one dataset+view while its renders run. The configs of a view take turns,
+// one render each per round, so a slow spell on a shared machine hits them all alike instead
+// of whichever config happened to run through it.
+struct ConfigRun {
+  const BenchConfig* config = nullptr;
+  RenderParams params;
   std::vector<StageTimes> times;
   std::vector<double> cpu_ms;
-  for (int i = 0; i < spec.repeats; ++i) {
-    *kept = RenderResult{};  // free the last image first, so the peak is one render's
-    const double cpu_start = process_cpu_ms();
-    *kept = render(data.volume, data.tf, p, table);
-    cpu_ms.push_back(process_cpu_ms() - cpu_start);
-    times.push_back(kept->stats.times);
+  double peak_mib = -INFINITY, render_mib = -INFINITY;  // the largest over the timed renders
+  bool memory_known = true;
+  RenderResult last;
+};
+
+// One render of `run`; a timed one records its stage times, CPU time and peak memory.
+void render_once(ConfigRun& run, const Prepared& data, bool timed) {
+  const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
+  run.last = RenderResult{};  // free the last image first, so the peak is this render's
+  if (!timed) {
+    run.last = render(data.volume, data.tf, run.params, table);
+    return;
   }
+  run.memory_known = reset_peak_memory() && run.memory_known;
+  const double resident_before = resident_memory_mib();
+  const double cpu_start = process_cpu_ms();
+  run.last = render(data.volume, data.tf, run.params, table);
+  run.cpu_ms.push_back(process_cpu_ms() - cpu_start);
+  run.times.push_back(run.last.stats.times);
   const double peak = peak_memory_mib();
-  const TimeSummary t = summarise(times);
-  json record = render_counters_json(kept->stats);
+  run.peak_mib = std::max(run.peak_mib, peak);
+  run.render_mib = std::max(run.render_mib, peak - resident_before);
+}
+
+json record_of(ConfigRun& run, const BenchSpec& spec, const Prepared& data) {
+  const RenderParams& p = run.params;
+  const RenderStats& stats = run.last.stats;
+  const TimeSummary t = summarise(run.times);
+  json record = render_counters_json(stats);
   record.update(settings_summary(p));
-  record["config"] = config.name;
-  record["settings"] = config.settings;
+  record["config"] = run.config->name;
+  record["settings"] = run.config->settings;
   record["transfer_function"] = data.tf.name();
   record["times_ms"] = t.median;
   record["times_ms_min"] = t.min;
   record["times_ms_max"] = t.max;
-  record["cpu_ms"] = median(cpu_ms);
+  record["cpu_ms"] = median(run.cpu_ms);
   record["repeats"] = spec.repeats;
   record["warmup"] = spec.warmup;
   const bool das = p.mode == RenderMode::das || p.mode == RenderMode::das_iso;
   // Built once per dataset outside the timed renders (an enhanced copy builds its own, inside).
   record["gradient_table_ms"] = das && !p.enhance ? data.gradient_table_ms : 0.0;
-  const auto rays = double(std::max<std::int64_t>(kept->stats.rays, 1));
-  record["terminated_early_fraction"] = double(kept->stats.terminated_early) / rays;
-  record["bisection_iterations_per_ray"] = double(kept->stats.bisection_iterations) / rays;
-  record["peak_memory_mib"] = reset ? json(peak) : json(nullptr);
-  record["render_memory_mib"] = reset ? json(peak - resident_before) : json(nullptr);
+  const auto rays = double(std::max<std::int64_t>(stats.rays, 1));
+  record["terminated_early_fraction"] = double(stats.terminated_early) / rays;
+  record["bisection_iterations_per_ray"] = double(stats.bisection_iterations) / rays;
+  record["peak_memory_mib"] = run.memory_known ? json(run.peak_mib) : json(nullptr);
+  record["render_memory_mib"] = run.memory_known ? json(run.render_mib) : json(nullptr);
+  return record;
+}
+
+// The record of a config's last render, and its image and difference image; frees the image
+// so that it does not count in the next config's peak memory.
+json finish(ConfigRun& run, const BenchSpec& spec, const Prepared& data, const GrayImage& ref_gray,
+            const std::filesystem::path& images, const std::string& relative, const BenchDataset& d,
+            const BenchView& view) {
+  const std::string& name = run.config->name;
+  json record = record_of(run, spec, data);
+  const Image8 rgb = to_rgb8(run.last.image);
+  run.last = RenderResult{};
+  const GrayImage gray = to_gray(rgb);
+  write_png(images / (name + ".png"), rgb);
+  write_png(images / (name + "_diff.png"), difference_image(ref_gray, gray, spec.difference_gain));
+  record.update({{"dataset", d.name}, {"view", view.name}, {"reference", false}, {"output", relative + name + ".png"},
+                 {"difference_image", relative + name + "_diff.png"}, {"difference_gain", spec.difference_gain}});
+  record.update(quality_json(ref_gray, gray));
   return record;
 }
 
@@ -276,7 +318,7 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
                                                      : d.path.string() + " not found"));
     }
   }
-  const int per_view = 1 + static_cast<int>(spec.configs.size());
+  const int per_view = 1 + static_cast<int>(spec.configs.size()) * (spec.warmup + spec.repeats);
   Progress progress(static_cast<int>(present.size() * spec.views.size()) * per_view);
   json runs = json::array();
   for (const std::size_t index : present) {
@@ -305,21 +347,23 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
       runs.push_back(ref_record);
       progress.end();
 
-      for (const BenchConfig& config : spec.configs) {
-        progress.begin(prefix + config.name);
-        RenderResult result;
-        json record = run_config(config, params_for(config, spec, *d, view), spec, data, &result);
-        const Image8 rgb = to_rgb8(result.image);
-        const GrayImage gray = to_gray(rgb);
-        write_png(images / (config.name + ".png"), rgb);
-        write_png(images / (config.name + "_diff.png"), difference_image(ref_gray, gray, spec.difference_gain));
-        record.update({{"dataset", d->name}, {"view", view.name}, {"reference", false},
-                       {"output", relative + config.name + ".png"},
-                       {"difference_image", relative + config.name + "_diff.png"},
-                       {"difference_gain", spec.difference_gain}});
-        record.update(quality_json(ref_gray, gray));
-        runs.push_back(record);
-        progress.end();
+      std::vector<ConfigRun> config_runs(spec.configs.size());
+      for (std::size_t i = 0; i < spec.configs.size(); ++i) {
+        config_runs[i].config = &spec.configs[i];
+        config_runs[i].params = params_for(spec.configs[i], spec, *d, view);
+      }
+      const int rounds = spec.warmup + spec.repeats;
+      for (int round = 0; round < rounds; ++round) {
+        const bool timed = round >= spec.warmup;
+        const std::string label = timed ? " (repeat " + std::to_string(round - spec.warmup + 1) + "/" +
+                                              std::to_string(spec.repeats) + ")"
+                                        : " (warm-up)";
+        for (ConfigRun& run : config_runs) {
+          progress.begin(prefix + run.config->name + label);
+          render_once(run, data, timed);
+          if (round == rounds - 1) runs.push_back(finish(run, spec, data, ref_gray, images, relative, *d, view));
+          progress.end();
+        }
       }
     }
   }
