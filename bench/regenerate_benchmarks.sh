@@ -2,12 +2,18 @@
 # Regenerates docs/BENCHMARKS.md from a fresh run of bench/specs/paper.json: runs the bench into
 # build/bench-paper/, copies its two plots to docs/images/bench/, and replaces the generated part
 # of docs/BENCHMARKS.md (between the bench:begin / bench:end markers) with its report.md.
-# Usage: bench/regenerate_benchmarks.sh [extra dasray bench options]; needs a Release build
+# Usage: bench/regenerate_benchmarks.sh [--reuse] [extra dasray bench options]; --reuse rewrites
+# the report from the last run's results.json without measuring again. Needs a Release build
 # (cmake --build build/release --target dasray_cli) and ../shared/data (or $DASRAY_SHARED_DATA).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=build/bench-paper
-build/release/dasray bench --spec bench/specs/paper.json --out "$out" "$@"
+if [[ "${1:-}" == --reuse ]]; then
+  shift
+  build/release/dasray bench --from-results "$out/results.json" --out "$out" "$@"
+else
+  build/release/dasray bench --spec bench/specs/paper.json --out "$out" "$@"
+fi
 mkdir -p docs/images/bench
 cp "$out/plots/times.png" "$out/plots/pareto.png" docs/images/bench/
 /usr/bin/python3 - "$out/report.md" docs/BENCHMARKS.md <<'PY'

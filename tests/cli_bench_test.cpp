@@ -91,6 +91,16 @@ TEST(CliBench, RunsATinySpecAndWritesEveryOutput) {
   const std::string md((std::istreambuf_iterator<char>(report)), {});
   for (const char* part : {"Time per stage", "Table 2", "Figure 6", "equal PSNR", "`fixed-0.25`"})
     EXPECT_NE(md.find(part), std::string::npos) << part;
+
+  // The report can be rewritten from results.json alone, without rendering.
+  const fs::path again = dir / "again";
+  ASSERT_EQ(0, run_cli("bench --no-plots --from-results '" + (out / "results.json").string() + "' --out '" +
+                           again.string() + "'",
+                       &text))
+      << text;
+  std::ifstream rewritten(again / "report.md");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(rewritten)), {}), md);
+  EXPECT_EQ(read_json(again / "results.json"), r);
 }
 
 TEST(CliBench, ABadSpecFailsBeforeWritingAnything) {

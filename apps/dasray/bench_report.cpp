@@ -157,6 +157,9 @@ double median_of(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// Speed-ups within this of 1 count as level: repeat-to-repeat noise on a shared machine.
+constexpr double kLevel = 0.05;
+
 // One plain sentence per time measure on DAS with default parameters (settings: only "mode").
 std::string verdict(const json& comparisons, const json& runs) {
   std::vector<std::string> das_defaults;
@@ -166,19 +169,24 @@ std::string verdict(const json& comparisons, const json& runs) {
   for (const auto& [key, label] : {std::pair<const char*, const char*>{"speedup", "wall time"},
                                    std::pair<const char*, const char*>{"speedup_cpu", "CPU time"}}) {
     std::vector<double> speedups;
-    int faster = 0;
+    int faster = 0, level = 0;
     for (const json& c : comparisons)
       if (c.contains(key) && std::find(das_defaults.begin(), das_defaults.end(), c["config"]) != das_defaults.end()) {
-        speedups.push_back(num(c, key));
-        faster += num(c, key) > 1;
+        const double x = num(c, key);
+        speedups.push_back(x);
+        faster += x > 1 + kLevel;
+        level += std::abs(x - 1) <= kLevel;
       }
     if (speedups.empty()) continue;
+    const int n = int(speedups.size()), slower = n - faster - level;
     const auto [lo, hi] = std::minmax_element(speedups.begin(), speedups.end());
-    const std::string answer = faster == int(speedups.size()) ? "**Yes**" : faster == 0 ? "**No**" : "**Mixed**";
-    md += "- " + answer + " by " + label + ": DAS with default parameters is faster than fixed-step sampling at equal PSNR in " +
-          std::to_string(faster) + " of " + std::to_string(speedups.size()) + " dataset/views; speed-up " +
-          fmt(*lo, "%.2f") + "×–" + fmt(*hi, "%.2f") + "×, median " + fmt(median_of(speedups), "%.2f") +
-          "× (gradient table not counted).\n";
+    const std::string answer = faster == n ? "**Yes**" : slower == n ? "**No**" : faster == 0 ? "**No, at best level**"
+                                                                                              : "**Mixed**";
+    md += "- " + answer + " by " + label + ": at equal PSNR, DAS with default parameters is faster than fixed-step " +
+          "sampling (by more than " + fmt(100 * kLevel, "%.0f") + " %) in " + std::to_string(faster) + ", level in " +
+          std::to_string(level) + " and slower in " + std::to_string(slower) + " of " + std::to_string(n) +
+          " dataset/views; speed-up " + fmt(*lo, "%.2f") + "×–" + fmt(*hi, "%.2f") + "×, median " +
+          fmt(median_of(speedups), "%.2f") + "× (gradient table not counted).\n";
   }
   // Samples per ray at equal PSNR: the algorithm's claim, independent of what a sample costs.
   std::vector<double> ratios;

@@ -34,6 +34,7 @@ struct BenchOptions {
   int repeats = 0;  // 0: the spec's
   std::string size;
   bool no_plots = false;
+  std::string from_results;  // rewrite report.md and the plots from this results.json, no renders
 };
 
 std::string shell_quoted(const std::string& s) {
@@ -108,7 +109,46 @@ bool make_plots(const fs::path& out_dir) {
   return true;
 }
 
+// Writes report.md (and the plots unless --no-plots) into out_dir from `results`.
+void write_report(const json& results, const fs::path& out_dir, bool plots) {
+  const bool plotted = plots && make_plots(out_dir);
+  std::string report = bench_report_markdown(results);
+  if (plotted) {
+    const std::string section =
+        "## Plots\n\n![time per stage](plots/times.png)\n\n![quality against time](plots/pareto.png)\n\n";
+    const std::size_t at = report.find("## DAS against");
+    report.insert(at == std::string::npos ? report.size() : at, section);
+  }
+  write_text(out_dir / "report.md", report);
+  std::printf("dasray bench: %s/results.json, %s/report.md%s\n", out_dir.string().c_str(), out_dir.string().c_str(),
+              plotted ? (", " + out_dir.string() + "/plots/").c_str() : "");
+}
+
+json read_results(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorKind::io, path.string() + ": cannot open");
+  try {
+    json results = json::parse(in);
+    if (!results.is_object() || !results.contains("runs") || !results.contains("datasets"))
+      throw Error(ErrorKind::format, path.string() + ": not a dasray bench results.json (no runs/datasets)");
+    return results;
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::format, path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
 int run_bench_command(const BenchOptions& o) {
+  const fs::path out_dir = o.out;
+  if (!o.from_results.empty()) {
+    json results = read_results(o.from_results);
+    results["equal_psnr"] = equal_psnr_comparison(results["runs"]);
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (fs::absolute(o.from_results, ec) != fs::absolute(out_dir / "results.json", ec))
+      write_text(out_dir / "results.json", results.dump(1) + "\n");
+    write_report(results, out_dir, !o.no_plots);
+    return 0;
+  }
   BenchSpec spec = o.spec.empty() ? default_bench_spec() : load_bench_spec(o.spec);
   if (o.repeats > 0) spec.repeats = o.repeats;
   if (!o.size.empty()) {
@@ -119,7 +159,6 @@ int run_bench_command(const BenchOptions& o) {
     spec.width = w;
     spec.height = h;
   }
-  const fs::path out_dir = o.out;
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir))
@@ -141,17 +180,7 @@ int run_bench_command(const BenchOptions& o) {
   results["reference_description"] = reference_description(spec.reference.params);
   results["equal_psnr"] = equal_psnr_comparison(results["runs"]);
   write_text(out_dir / "results.json", results.dump(1) + "\n");
-
-  const bool plotted = !o.no_plots && make_plots(out_dir);
-  std::string report = bench_report_markdown(results);
-  if (plotted) {
-    const std::string plots = "## Plots\n\n![time per stage](plots/times.png)\n\n![quality against time](plots/pareto.png)\n\n";
-    const std::size_t at = report.find("## DAS against");
-    report.insert(at == std::string::npos ? report.size() : at, plots);
-  }
-  write_text(out_dir / "report.md", report);
-  std::printf("dasray bench: %s/results.json, %s/report.md%s\n", out_dir.string().c_str(), out_dir.string().c_str(),
-              plotted ? (", " + out_dir.string() + "/plots/").c_str() : "");
+  write_report(results, out_dir, !o.no_plots);
   return 0;
 }
 
@@ -166,6 +195,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--repeats", o->repeats, "Timed renders per config, overriding the spec")->check(CLI::Range(1, 1000));
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT, overriding the spec");
   cmd->add_flag("--no-plots", o->no_plots, "Do not run the plot script");
+  cmd->add_option("--from-results", o->from_results,
+                  "Rewrite report.md and the plots in --out from this results.json without rendering");
   cmd->callback([o, &action] { action = [o] { return run_bench_command(*o); }; });
 }
 
