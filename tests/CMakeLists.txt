@@ -38,3 +38,8 @@ if(NODE_EXECUTABLE)
     set_tests_properties(e2e_${e2e} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
 endif()
+# The bench spec parser lives in the CLI (apps/dasray); its test compiles the sources it needs.
+target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_spec.cpp
+  ${PROJECT_SOURCE_DIR}/apps/dasray/render_settings.cpp)
+target_include_directories(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray ${DASRAY_GENERATED_INCLUDE_DIR})
+target_compile_definitions(bench_spec_test PRIVATE DASRAY_BENCH_SPECS="${PROJECT_SOURCE_DIR}/bench/specs")

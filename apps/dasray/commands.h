@@ -16,5 +16,6 @@ void add_compare_command(CLI::App& app, Action& action);
 void add_metrics_command(CLI::App& app, Action& action);
 void add_convert_command(CLI::App& app, Action& action);
 void add_serve_command(CLI::App& app, Action& action);
+void add_bench_command(CLI::App& app, Action& action);
 
 }  // namespace dasray::cli
