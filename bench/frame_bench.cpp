@@ -8,7 +8,10 @@
 // the per-core throughput even on a shared machine; real time per frame is the frame time.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <ctime>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 
@@ -65,11 +68,14 @@ void BM_Frame(benchmark::State& state) {
   p.shade_from_table = state.range(6) != 0;
   std::int64_t samples = 0, frames = 0;
   double cpu = 0;
+  std::vector<double> frame_ms;
   for (auto _ : state) {
     p.camera.azimuth_deg = 30.0 * double(frames % 12);
     p.camera.elevation_deg = 15.0;
     const double c0 = process_cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
     const RenderResult r = render(s.volume, tf, p, &s.gradients, &s.cells);
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     cpu += process_cpu_seconds() - c0;
     samples += r.stats.samples;
     ++frames;
@@ -77,6 +83,8 @@ void BM_Frame(benchmark::State& state) {
   set_simd_kernels(true);
   state.counters["samples_per_core_s"] = cpu > 0 ? double(samples) / cpu : 0.0;
   state.counters["samples_per_frame"] = double(samples) / double(frames);
+  std::sort(frame_ms.begin(), frame_ms.end());
+  state.counters["median_ms"] = frame_ms[frame_ms.size() / 2];
 }
 
 }  // namespace

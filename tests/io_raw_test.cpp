@@ -55,6 +55,26 @@ TYPED_TEST(RawTyped, WriteThenReadThroughSidecarRoundTrips) {
   EXPECT_EQ(std::memcmp(read.bytes().data(), original.bytes().data(), read.bytes().size()), 0);
 }
 
+// The sidecar keeps the direction cosines: a y-flipped scan (as NRRD "space directions" with a
+// negative y) must not come back mirrored.
+TEST(Raw, SidecarRoundTripsTheDirectionCosines) {
+  const auto dir = test::temp_dir();
+  Volume original = sample_volume<std::int16_t>({4, 3, 2});
+  original.set_direction(Mat3::from_columns({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}));
+  write_raw(dir / "d.raw", original);
+  const Volume read = read_volume(dir / "d.raw");
+  EXPECT_EQ(read.direction(), original.direction());
+  const RawLayout plain = read_raw_sidecar(dir / "d.raw.json");
+  EXPECT_EQ(plain.direction, original.direction());
+}
+
+TEST(Raw, SidecarRefusesASkewedDirection) {
+  const auto dir = test::temp_dir();
+  std::ofstream(dir / "s.raw.json") << R"({"dims":[1,1,1],"type":"uint8","direction":[[1,0,0],[1,1,0],[0,0,1]]})";
+  std::ofstream(dir / "s.raw") << "x";
+  EXPECT_THROW(read_volume(dir / "s.raw"), Error);
+}
+
 TYPED_TEST(RawTyped, ReadsHandWrittenBigAndLittleEndian) {
   using T = TypeParam;
   const auto dir = test::temp_dir();

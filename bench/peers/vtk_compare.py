@@ -48,7 +48,7 @@ def run_dasray_bench(dasray, volume, out_dir):
         return json.load(f)
 
 
-def vtk_frame_times(raw_path, meta):
+def vtk_frame_times(raw_path, meta, out_dir):
     import numpy as np
     import vtk
     from vtk.util import numpy_support
@@ -86,6 +86,16 @@ def vtk_frame_times(raw_path, meta):
     volume = vtk.vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)
+    # Index space -> patient LPS: the sidecar's direction columns and origin, as dasray reads
+    # them, so that both renderers see the face from the anterior camera.
+    direction = meta.get("direction", [[1, 0, 0], [0, 1, 0], [0, 0, 1]])  # columns
+    origin = meta.get("origin", [0, 0, 0])
+    world = vtk.vtkMatrix4x4()
+    for i in range(3):
+        for j in range(3):
+            world.SetElement(i, j, direction[j][i])
+        world.SetElement(i, 3, origin[i])
+    volume.SetUserMatrix(world)
 
     renderer = vtk.vtkRenderer()
     renderer.AddVolume(volume)
@@ -94,7 +104,8 @@ def vtk_frame_times(raw_path, meta):
     window.SetSize(SIZE, SIZE)
     window.AddRenderer(renderer)
 
-    centre = [0.5 * (d - 1) * s for d, s in zip(dims, spacing)]
+    local = [0.5 * (d - 1) * s for d, s in zip(dims, spacing)]
+    centre = [origin[i] + sum(direction[j][i] * local[j] for j in range(3)) for i in range(3)]
     times = []
     for azimuth in AZIMUTHS:
         camera = renderer.GetActiveCamera()
@@ -108,6 +119,14 @@ def vtk_frame_times(raw_path, meta):
         camera.OrthogonalizeViewUp()
         renderer.ResetCameraClippingRange()
         window.Render()  # warm-up for this view
+        if azimuth == AZIMUTHS[0]:  # keep one picture, to see that VTK drew the same head
+            grab = vtk.vtkWindowToImageFilter()
+            grab.SetInput(window)
+            grab.Update()
+            png = vtk.vtkPNGWriter()
+            png.SetFileName(os.path.join(out_dir, "vtk_az0.png"))
+            png.SetInputConnection(grab.GetOutputPort())
+            png.Write()
         samples = []
         for _ in range(3):
             t0 = time.perf_counter()
@@ -136,7 +155,7 @@ def main():
     for record in results["runs"] if isinstance(results, dict) else results:
         if record.get("config") in ("fixed-0.5", "das"):
             ours.setdefault(record["config"], []).append(record)
-    vtk_times = vtk_frame_times(raw_path, meta)
+    vtk_times = vtk_frame_times(raw_path, meta, out_dir)
     vtk_median = statistics.median(vtk_times)
 
     report = {"volume": args.volume, "dims": meta["dims"], "spacing": meta["spacing"], "size": SIZE,

@@ -17,6 +17,7 @@ struct RawLayout {
   ScalarType type = ScalarType::uint8;
   Vec3 spacing_mm{1, 1, 1};
   Vec3 origin_mm{0, 0, 0};
+  Mat3 direction = Mat3::identity();  // columns: the index axes in world (LPS), unit length
   Endian endian = Endian::little;
   std::uint64_t header_bytes = 0;  // bytes to skip before the first voxel
 };

@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dasray/io.h"
+#include "io/direction.h"
 #include "io/header_text.h"
 #include "io/payload.h"
 
@@ -52,7 +53,7 @@ Volume read_raw(const std::filesystem::path& path, const RawLayout& layout) {
   payload.files = {path};
   payload.byte_skip = static_cast<std::int64_t>(layout.header_bytes);
   payload.endian = layout.endian;
-  return io::load_payload(payload, {layout.dims, layout.type, layout.spacing_mm, layout.origin_mm, Mat3::identity()});
+  return io::load_payload(payload, {layout.dims, layout.type, layout.spacing_mm, layout.origin_mm, layout.direction});
 }
 
 RawLayout read_raw_sidecar(const std::filesystem::path& json_path) {
@@ -83,6 +84,16 @@ RawLayout read_raw_sidecar(const std::filesystem::path& json_path) {
     io::check_spacing(json_path, "spacing", layout.spacing_mm);
   }
   if (doc.contains("origin")) layout.origin_mm = json_vec3(json_path, "origin", doc["origin"]);
+  if (doc.contains("direction")) {
+    // Three column vectors: where index axes x, y and z point in patient LPS.
+    const json& dir = doc["direction"];
+    if (!dir.is_array() || dir.size() != 3)
+      io::fail(ErrorKind::format, json_path, "'direction' is " + io::quoted(dir.dump()) + ", expected [[x],[y],[z]] axis vectors");
+    layout.direction = io::grid_axes_from_columns(json_path, "direction", json_vec3(json_path, "direction", dir[0]),
+                                                  json_vec3(json_path, "direction", dir[1]),
+                                                  json_vec3(json_path, "direction", dir[2]))
+                           .direction;
+  }
   if (doc.contains("endian")) {
     const json& endian = doc["endian"];
     const std::string name = endian.is_string() ? io::to_lower(endian.get<std::string>()) : endian.dump();

@@ -58,9 +58,14 @@ void write_raw(const std::filesystem::path& path, const Volume& volume) {
   });
   const Dims d = volume.dims();
   const Vec3 s = volume.spacing_mm(), o = volume.origin_mm();
+  const auto axis = [&](int j) {
+    const Vec3 c = volume.direction().column(j);
+    return std::vector<double>{c.x, c.y, c.z};
+  };
   // Direction cosines have no place in RawLayout; raw output is for axis-aligned data.
   const nlohmann::json sidecar = {{"dims", {d.x, d.y, d.z}},     {"type", std::string(scalar_name(volume.type()))},
                                   {"spacing", {s.x, s.y, s.z}},  {"origin", {o.x, o.y, o.z}},
+                                  {"direction", {axis(0), axis(1), axis(2)}},
                                   {"endian", "little"},          {"header_bytes", 0}};
   std::filesystem::path sidecar_path = path;
   sidecar_path += ".json";
