@@ -65,17 +65,19 @@ TEST(Bisection, RespectsAndReportsTheIterationCap) {
 TEST(GradientTable, RampIsExactAndTrilinearLookupMatches) {
   const Volume v = make_ramp({12, 10, 8}, 5.0, {1.5, -0.5, 2.0});
   const GradientTable table(v);
-  for (Vec3f p : {Vec3f{0, 0, 0}, Vec3f{5.2f, 3.7f, 6.9f}, Vec3f{11, 9, 7}}) {
+  for (Vec3f p : {Vec3f{1, 1, 1}, Vec3f{5.2f, 3.7f, 5.9f}, Vec3f{10, 8, 6}}) {  // interior: exact
     for (Vec3f g : {table.nearest(p), table.trilinear(p)}) {
       EXPECT_NEAR(g.x, 1.5, 1e-3);
       EXPECT_NEAR(g.y, -0.5, 1e-3);
       EXPECT_NEAR(g.z, 2.0, 1e-3);
     }
   }
+  EXPECT_NEAR(table.nearest({0, 5, 4}).x, 0.75, 1e-3);  // a face: half the slope, as voxel_gradient
   EXPECT_EQ(table.bytes(), std::size_t(12 * 10 * 8 * 3 * 2));
 }
 
-// Every entry, faces included, is eq. 10 at that voxel to within half a quantisation step.
+// Every entry, faces included, is eq. 10 at that voxel to within half a quantisation step, and
+// its trilinear lookup is gradient_central() of the trilinear field, faces included.
 TEST(GradientTable, EveryVoxelMatchesVoxelGradient) {
   Volume v({9, 7, 5}, ScalarType::int16);
   std::uint32_t h = 12345;
@@ -96,6 +98,13 @@ TEST(GradientTable, EveryVoxelMatchesVoxelGradient) {
         EXPECT_NEAR(got.y, want.y, 0.51 * table.scale()) << i << "," << j << "," << k;
         EXPECT_NEAR(got.z, want.z, 0.51 * table.scale()) << i << "," << j << "," << k;
       }
+  const GridView<std::int16_t> grid(v);
+  for (Vec3f p : {Vec3f{0.3f, 0.2f, 0.1f}, Vec3f{-0.4f, 6.4f, 4.3f}, Vec3f{8.4f, 3.5f, 2.0f}, Vec3f{4.5f, 3.3f, 2.2f}}) {
+    const Vec3f a = table.trilinear(p), b = gradient_central<std::int16_t, Filter::trilinear>(grid, p);
+    EXPECT_NEAR(a.x, b.x, 2 * table.scale());
+    EXPECT_NEAR(a.y, b.y, 2 * table.scale());
+    EXPECT_NEAR(a.z, b.z, 2 * table.scale());
+  }
 }
 
 TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {

@@ -84,10 +84,6 @@ TEST(FixedStep, MarschnerLobbConvergesWithResolution) {
     p.step_voxels = 0.05;
     p.camera.elevation_deg = 30;
     p.camera.azimuth_deg = 20;
-    // The analytic path differentiates its field at each sample, clamped at the faces; the
-    // voxel path must do the same here, because this function fills the cube up to its faces
-    // (where the gradient table's one-sided differences differ).
-    p.shade_from_table = false;
     const ImageF a = render(sampled, tf, p).image;
     const ImageF b = render_analytic(sampled, analytic, tf, p).image;
     psnrs.push_back(test::psnr_rgb8(a, b));

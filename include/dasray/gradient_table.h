@@ -18,7 +18,7 @@ class GradientTable {
  public:
   GradientTable() = default;
   // Builds the table (parallel over slices). Gradients are in index units (value per voxel),
-  // one-sided at the volume's faces. Throws memory if the table does not fit.
+  // clamped at the volume's faces as voxel_gradient() is. Throws memory if the table does not fit.
   explicit GradientTable(const Volume& volume);
 
   bool empty() const { return count_ == 0; }
@@ -34,8 +34,8 @@ class GradientTable {
   }
   // Trilinear interpolation of the stored gradients. Central differences and trilinear
   // interpolation are both linear and shift-invariant, so this equals the central difference
-  // of the trilinear field (what the reference shades with) away from the faces, at a third
-  // of the memory reads. The scale is applied once, after the lerps.
+  // of the trilinear field (what gradient_central() computes from six samples), faces
+  // included, at a third of the memory reads. The scale is applied once, after the lerps.
   [[gnu::always_inline]] Vec3f trilinear(Vec3f p) const {
     int i0, si, j0, sj, k0, sk;
     float u, v, w;

@@ -84,14 +84,22 @@ template <class T, Filter F>
 
 // Central-difference gradient of the reconstructed field at p (index units: value per voxel),
 // the paper's eq. 10 evaluated at an arbitrary point; exact for a linear ramp.
+// p is first clamped to the grid's extent [0, n-1], as every sample is, so in the half-voxel
+// border the gradient is the one at the nearest face point (and equals the trilinear lookup of
+// the gradient table everywhere).
 template <class T, Filter F>
 Vec3f gradient_central(const GridView<T>& g, Vec3f p) {
+  p = {detail::clampf(p.x, 0.0f, float(g.nx - 1)), detail::clampf(p.y, 0.0f, float(g.ny - 1)),
+       detail::clampf(p.z, 0.0f, float(g.nz - 1))};
   return {0.5f * (sample<T, F>(g, {p.x + 1, p.y, p.z}) - sample<T, F>(g, {p.x - 1, p.y, p.z})),
           0.5f * (sample<T, F>(g, {p.x, p.y + 1, p.z}) - sample<T, F>(g, {p.x, p.y - 1, p.z})),
           0.5f * (sample<T, F>(g, {p.x, p.y, p.z + 1}) - sample<T, F>(g, {p.x, p.y, p.z - 1}))};
 }
 
-// Eq. 10 at a voxel: central differences, one-sided at the volume's faces (index units).
+// Eq. 10 at a voxel: central differences (index units), with the neighbour past a face
+// clamped to the edge voxel, i.e. (f[i+1] - f[i-1]) / 2 with indices clamped to the grid.
+// Trilinear interpolation of these is then exactly gradient_central() of the trilinear field,
+// faces included.
 Vec3 voxel_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::int64_t k);
 
 }  // namespace dasray

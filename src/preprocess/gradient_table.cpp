@@ -49,13 +49,13 @@ GradientTable::GradientTable(const Volume& volume)
     if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(count_ * 2 >> 20) + " MiB failed");
     // One row at a time, with the neighbour rows and their spans fixed per row, so the inner
     // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
-    // as voxel_gradient(): eq. 10's (hi - lo) / span, with span 2 inside and 1 at a face.
+    // as voxel_gradient(): eq. 10's (hi - lo) / 2 with the indices clamped to the grid.
     tbb::parallel_for(0, nz_, [&](int k) {
       const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, nz_ - 1);
-      const float inv_dz = k1 > k0 ? 1.0f / float(k1 - k0) : 0.0f;
+      const float inv_dz = 0.5f;
       for (int j = 0; j < ny_; ++j) {
         const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, ny_ - 1);
-        const float inv_dy = j1 > j0 ? 1.0f / float(j1 - j0) : 0.0f;
+        const float inv_dy = 0.5f;
         const T* row = &grid.voxels[grid.stride_y * j + grid.stride_z * k];
         const T* ym = &grid.voxels[grid.stride_y * j0 + grid.stride_z * k];
         const T* yp = &grid.voxels[grid.stride_y * j1 + grid.stride_z * k];
@@ -71,9 +71,9 @@ GradientTable::GradientTable(const Volume& volume)
           store(0, 0.0f);
           continue;
         }
-        store(0, float(row[1]) - float(row[0]));
+        store(0, (float(row[1]) - float(row[0])) * 0.5f);
         for (int i = 1; i < nx_ - 1; ++i) store(i, (float(row[i + 1]) - float(row[i - 1])) * 0.5f);
-        store(nx_ - 1, float(row[nx_ - 1]) - float(row[nx_ - 2]));
+        store(nx_ - 1, (float(row[nx_ - 1]) - float(row[nx_ - 2])) * 0.5f);
       }
     });
   });

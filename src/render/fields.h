@@ -57,6 +57,8 @@ struct AnalyticField {
   float value(Vec3f p) const { return static_cast<float>(at(p)); }
   void values(const simd::RunGeometry& r, float* out) const { values_one_by_one(*this, r, out); }
   Vec3f gradient(Vec3f p) const {
+    p = {detail::clampf(p.x, 0.0f, max_index.x), detail::clampf(p.y, 0.0f, max_index.y),
+         detail::clampf(p.z, 0.0f, max_index.z)};  // as gradient_central() does
     return {static_cast<float>(0.5 * (at({p.x + 1, p.y, p.z}) - at({p.x - 1, p.y, p.z}))),
             static_cast<float>(0.5 * (at({p.x, p.y + 1, p.z}) - at({p.x, p.y - 1, p.z}))),
             static_cast<float>(0.5 * (at({p.x, p.y, p.z + 1}) - at({p.x, p.y, p.z - 1})))};

@@ -12,8 +12,10 @@ Vec3 voxel_gradient(const Volume& volume, std::int64_t i, std::int64_t j, std::i
     std::int64_t lo[3] = {i, j, k}, hi[3] = {i, j, k};
     lo[axis] = std::max<std::int64_t>(at[axis] - 1, 0);
     hi[axis] = std::min<std::int64_t>(at[axis] + 1, n[axis] - 1);
-    const double span = static_cast<double>(hi[axis] - lo[axis]);
-    g[axis] = span > 0 ? (volume.value_at(hi[0], hi[1], hi[2]) - volume.value_at(lo[0], lo[1], lo[2])) / span : 0.0;
+    // Always over two voxels: at a face the missing neighbour is the edge voxel itself (the
+    // field is constant across the half-voxel border), which is what the per-sample central
+    // differences of the reconstructed field see there too.
+    g[axis] = 0.5 * (volume.value_at(hi[0], hi[1], hi[2]) - volume.value_at(lo[0], lo[1], lo[2]));
   }
   return g;
 }
