@@ -5,6 +5,7 @@
 // and input is coalesced into the next, so a slow frame never queues up stale ones.
 import { VIEWS, defaultState, parseHash, toHash, viewMessage } from './view_state.js';
 import { drawOrientation } from './orientation.js';
+import { createTfEditor, remapPoints } from './tf_editor.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
@@ -31,6 +32,15 @@ const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 },
   show(s) { state = structuredClone(s); request(false); },
   get state() { return state; }, get seq() { return seq; } };
 window.dasray = probe;
+
+// Editing the transfer function makes it custom: while a point is dragged the requests are
+// moving (progressive), and its release sends the still one.
+const tfEditor = createTfEditor($('tf-canvas'), $('tf-zoom'), (points, moving) => {
+  state.tf = points.map((p) => [...p]);
+  syncControls();
+  request(moving);
+});
+probe.tfEditor = tfEditor;
 
 function message(text) { $('message').textContent = text || ''; }
 
@@ -186,7 +196,7 @@ canvas.addEventListener('pointermove', (e) => {
   } else if (drag.kind === 'windowlevel') {
     const [w, l] = drag.wl, k = w / Math.max(1, canvas.clientWidth);
     drag.wl = [Math.max(1, w + dx * k * 2), l - dy * k * 2];
-    [state.window, state.level] = drag.wl;
+    setWindowLevel(...drag.wl);
     syncControls();
   }
   request(true, e.timeStamp || performance.now());
@@ -213,6 +223,27 @@ function presetInfo() {
   if (!info) return null;
   const name = state.preset || (info.scan && info.scan.default_preset);
   return info.presets.find((p) => p.name === name) || null;
+}
+
+// The editor's points: the custom tf, else the preset's points at the current window/level
+// (what the server renders), else the grey ramp of the 'window' preset (make_window).
+function syncEditor(options) {
+  if (!info || !info.scan) return;
+  const p = presetInfo(), [w, l] = effectiveWindowLevel();
+  const points = state.tf ||
+    (p ? remapPoints(p.points, p.lo, p.hi, l - w / 2, l + w / 2) : [[l - w / 2, 0, 0, 0, 0], [l + w / 2, 1, 1, 1, 0.08]]);
+  tfEditor.set(points, info.scan.histogram, options);
+}
+
+// A custom tf moves with the window, as a preset does on the server.
+function setWindowLevel(w, l) {
+  if (state.tf) {
+    const [w0, l0] = effectiveWindowLevel();
+    state.tf = remapPoints(state.tf, l0 - w0 / 2, l0 + w0 / 2, l - w / 2, l + w / 2);
+  }
+  state.window = w;
+  state.level = l;
+  syncEditor({ keepZoom: true });
 }
 
 function fillSelect(select, values, current) {
@@ -263,17 +294,23 @@ function bindControls() {
   }
   $('reset').addEventListener('click', resetCamera);
   $('preset').addEventListener('change', onControl(() => {
+    if ($('preset').value === 'custom') {  // start editing from what is shown
+      state.tf = tfEditor.points.map((p) => [...p]);
+      $('tf-panel').hidden = false;
+      return;
+    }
     state.preset = $('preset').value;
     state.tf = null;
     state.window = state.level = null;  // each preset starts at its own window
     syncControls();
+    syncEditor();
   }));
+  $('tf-toggle').addEventListener('click', () => { $('tf-panel').hidden = !$('tf-panel').hidden; });
   $('mode').addEventListener('change', onControl(() => { state.mode = $('mode').value; }));
   const wl = onControl(() => {
     const w = Number($('window').value), l = Number($('level').value);
     if (!(w > 0) || !Number.isFinite(l)) throw new Error('window must be > 0 and level a number');
-    state.window = w;
-    state.level = l;
+    setWindowLevel(w, l);
   });
   $('window').addEventListener('change', wl);
   $('level').addEventListener('change', wl);
@@ -305,7 +342,12 @@ function bindControls() {
     waitForScan();
   });
   new ResizeObserver(() => request(false)).observe(canvas);
-  window.addEventListener('hashchange', () => { state = parseHash(location.hash); syncControls(); request(false); });
+  window.addEventListener('hashchange', () => {
+    state = parseHash(location.hash);
+    syncControls();
+    syncEditor();
+    request(false);
+  });
 }
 
 function savePng() {
@@ -334,6 +376,7 @@ async function loadInfo() {
   }
   if (info.load_error) message(info.load_error);
   syncControls();
+  syncEditor();
   return info;
 }
 
@@ -347,6 +390,7 @@ async function waitForScan() {
       message('');
       Object.assign(state, defaultState(), { mode: state.mode });
       syncControls();
+      syncEditor();
       return request(false);
     }
   }

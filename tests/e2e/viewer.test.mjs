@@ -1,6 +1,7 @@
 // End to end in a real browser: Debian's chromium driven by playwright-core opens the page
 // served by `dasray serve --phantom shepp-logan`, and checks that the canvas shows the volume,
 // that dragging, a preset change and a window/level change each change the image, that a
+// transfer-function edit (dragging a point of the opacity curve up) changes it, that a
 // resize re-renders at the new size, that "save PNG" downloads the still frame, and that the
 // view survives a reload through the URL. Screenshots of each step go to --out.
 import { readFileSync } from 'node:fs';
@@ -86,6 +87,54 @@ try {
   check(/wl=300,0/.test(hash) && /preset=ct-soft/.test(hash), `the view state is in the URL (${hash})`);
   await shot('4-window-level');
 
+  // Transfer-function editor: drag the lowest point of the opacity curve up. It sits below the
+  // air's value, so the air gains opacity and the whole picture changes.
+  await page.click('#tf-toggle');
+  await page.waitForSelector('#tf-canvas', { state: 'visible' });
+  const before = await page.evaluate(() => window.dasray.tfEditor.points.map((p) => [...p]));
+  check(before.length >= 2, `the editor starts from the preset's ${before.length} points`);
+  const at = await page.evaluate(() => window.dasray.tfEditor.pointPosition(0));
+  const seqBeforeTf = await page.evaluate(() => window.dasray.seq);
+  await page.mouse.move(at.x, at.y - 2);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; ++i) {
+    await page.mouse.move(at.x, at.y - 2 - i * 3);
+    await page.waitForTimeout(30);
+  }
+  await page.waitForFunction((s) => window.dasray.frames.some((f) => f.moving && f.seq > s), seqBeforeTf,
+    { timeout: 30000 }).catch(() => {});
+  await page.mouse.up();
+  seq = await stillAfter(seq);
+  const edited = await page.evaluate(() => window.dasray.tfEditor.points.map((p) => [...p]));
+  check(edited.length === before.length && edited[0][4] > 0.1 && Math.abs(edited[0][0] - before[0][0]) < 10,
+    `the dragged point rose to opacity ${edited[0][4].toFixed(3)} at about the same value (${before[0][0].toFixed(1)} → ${edited[0][0].toFixed(1)})`);
+  const tfMoving = await page.evaluate((s) => window.dasray.frames.some((f) => f.moving && f.seq > s), seqBeforeTf);
+  check(tfMoving, 'moving frames were shown while the point was dragged');
+  const tfImage = await thumb();
+  check(diff(windowed, tfImage) > 0.5, `editing the transfer function changed the image (${diff(windowed, tfImage).toFixed(1)})`);
+  const tfHash = await page.evaluate(() => location.hash);
+  check(/tf=[^&]+;/.test(tfHash) && (await page.inputValue('#preset')) === 'custom',
+    `the edited tf is in the URL and the preset menu says custom (${tfHash.match(/tf=[^&]*/)?.[0]})`);
+  await shot('5-tf-edited');
+
+  // Add a point on empty space, delete it with a right-click; the wheel zooms the opacity axis.
+  const box = await page.locator('#tf-canvas').boundingBox();
+  const count = () => page.evaluate(() => window.dasray.tfEditor.points.length);
+  await page.mouse.click(box.x + box.width * 0.9, box.y + box.height * 0.9);
+  const added = await count();
+  const addedAt = await page.evaluate(() => {
+    const e = window.dasray.tfEditor, i = e.points.findIndex((p) => p[0] > 700);
+    return i >= 0 ? { i, ...e.pointPosition(i) } : null;
+  });
+  check(added === edited.length + 1 && addedAt, `a click on empty space added a point (${added} points)`);
+  if (addedAt) await page.mouse.click(addedAt.x, addedAt.y, { button: 'right' });
+  check((await count()) === edited.length, 'a right-click on the point deleted it');
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.wheel(0, -100);
+  const zoom = await page.evaluate(() => window.dasray.tfEditor.zoom);
+  check(zoom === 4 && (await page.inputValue('#tf-zoom')) === '4', `the wheel zoomed the opacity axis to ${zoom}x`);
+  seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
+
   // Resize: the next still frame has the new canvas size.
   await page.setViewportSize({ width: 800, height: 560 });
   await page.waitForFunction(() => window.dasray.painted.width === 800 && !window.dasray.painted.moving, null,
@@ -93,7 +142,7 @@ try {
   seq = await page.evaluate(() => window.dasray.painted.seq);
   const size = await page.evaluate(() => [window.dasray.painted.width, window.dasray.painted.height]);
   check(size[0] === 800 && size[1] === 560, `after a resize the still frame is 800x560 (got ${size.join('x')})`);
-  await shot('5-resized');
+  await shot('6-resized');
 
   // Save PNG: the exact still frame.
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
@@ -110,7 +159,17 @@ try {
   const state = await page.evaluate(() => window.dasray.state);
   check(Math.abs(state.az - az) < 0.1 && state.preset === 'ct-soft' && state.window === 300,
     'reloading the URL restores camera, preset and window');
-  await shot('6-reloaded');
+  check(state.tf && state.tf.length === edited.length && Math.abs(state.tf[0][4] - edited[0][4]) < 1e-3,
+    'reloading the URL restores the edited transfer function');
+  await shot('7-reloaded');
+
+  // Choosing a preset again drops the edit: the editor shows that preset's points.
+  await page.selectOption('#preset', 'ct-bone');
+  await page.waitForFunction(() => window.dasray.state.tf === null, null, { timeout: 10000 }).catch(() => {});
+  const reset = await page.evaluate(() => ({ tf: window.dasray.state.tf, n: window.dasray.tfEditor.points.length,
+    first: window.dasray.tfEditor.points[0][0] }));
+  check(reset.tf === null && reset.n === 4 && reset.first === 150,
+    `choosing ct-bone resets the editor to its ${reset.n} points (first at ${reset.first})`);
   code = failed() ? 1 : 0;
 } catch (e) {
   console.log(`FAIL ${e.stack}`);
