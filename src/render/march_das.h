@@ -41,6 +41,11 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
 
   float t = min_of(t0 + offset * ctx.das_d1_mm, t1);
   float v = field.value(ray.at(t));
+  const auto step_gradient = [&](float at) {
+    const Vec3f p = ray.at(at);
+    return StepGradient == Filter::nearest ? gradients.nearest(p) : gradients.trilinear(p);
+  };
+  Vec3f g = step_gradient(t);  // eq. 8's gradient at the current sample
   std::int64_t samples = 1;
   float tau = 0;
   DasPiece pieces[kChunk + 1];
@@ -58,8 +63,6 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       if (tau >= ctx.termination_depth_mm) opaque = done = true;
     };
     while (m < kChunk && t < t1 && !done) {
-      const Vec3f p = ray.at(t);
-      const Vec3f g = StepGradient == Filter::nearest ? gradients.nearest(p) : gradients.trilinear(p);
       const float derivative = g.x * dir.x + g.y * dir.y + g.z * dir.z;
       float step = das_step(T, v, derivative, d1, d2) * ctx.voxel_mm;
       // Classified once: the step cap and the piece starting here both use it.
@@ -74,6 +77,9 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       }
       const float tn = min_of(t + step, t1);
       const float vn = field.value(ray.at(tn));
+      // The next step's gradient, fetched beside the next value: both depend on tn alone, so
+      // their cache misses overlap instead of following one another (PERFORMANCE.md).
+      const Vec3f gn = step_gradient(tn);
       ++samples;
       if ((v < T) != (vn < T)) {
         const Crossing c = bisect_crossing(f, t, v - T, tn, vn - T, ctx.das_epsilon_mm, ctx.das_max_iterations);
@@ -92,6 +98,7 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
       }
       t = tn;
       v = vn;
+      g = gn;
     }
     const std::uint64_t c1 = stage_ticks();
     // Drawing: shade and composite the pieces front to back (eq. 12–14).
