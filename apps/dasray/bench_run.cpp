@@ -252,7 +252,7 @@ bool dataset_present(const BenchDataset& d) {
 }
 
 std::string dataset_source(const BenchDataset& d) {
-  return d.phantom.empty() ? d.path.string() : "phantom " + d.phantom + " " + std::to_string(d.phantom_size);
+  return d.phantom.empty() ? d.spelled_path : "phantom " + d.phantom + " " + std::to_string(d.phantom_size);
 }
 
 void prepare(Prepared& data, const BenchDataset& d) {

@@ -185,6 +185,7 @@ BenchDataset parse_dataset(const json& object, const std::filesystem::path& base
     const std::string spelled = text(object["path"], where + ".path");
     if (spelled.empty()) fail(where + ".path", "must not be empty");
     d.path = resolve_path(spelled, base_dir);
+    d.spelled_path = spelled;
   } else {
     d.phantom = text(object["phantom"], where + ".phantom");
     if (d.phantom != "shepp-logan" && d.phantom != "marschner-lobb" && d.phantom != "sphere")

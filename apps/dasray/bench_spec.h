@@ -16,6 +16,7 @@ namespace dasray::cli {
 struct BenchDataset {
   std::string name;
   std::filesystem::path path;  // resolved; empty for a phantom
+  std::string spelled_path;    // as the spec wrote it ("shared:..."): what reports show, no machine path
   std::string phantom;         // shepp-logan, marschner-lobb, sphere; empty for a file
   int phantom_size = 128;
   bool optional = false;       // a missing file is skipped with a message instead of an error

@@ -1,10 +1,13 @@
 #pragma once
 // The volume model: a dense 3D grid of scalars with anisotropic spacing and an origin.
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "dasray/error.h"
@@ -42,6 +45,17 @@ decltype(auto) visit_scalar(ScalarType type, Fn&& fn) {
     case ScalarType::float32: return fn(float{});
   }
   throw Error(ErrorKind::unsupported, "unknown scalar type");
+}
+
+// `value` as a voxel of type T: rounded to nearest and clamped to T's range for integer types.
+template <class T>
+T to_voxel(double value) {
+  if constexpr (std::is_integral_v<T>) {
+    const double lo = std::numeric_limits<T>::min(), hi = std::numeric_limits<T>::max();
+    return static_cast<T>(std::lround(value < lo ? lo : (value > hi ? hi : value)));
+  } else {
+    return static_cast<T>(value);
+  }
 }
 
 template <class T> constexpr ScalarType scalar_type_of();

@@ -66,29 +66,26 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
   std::uint32_t entries[kChunk];
   std::int64_t index_of[kChunk];
   float tau = 0;
-  float cell_end = -INFINITY;  // samples before this t lie in a cell known to be occupied
+  // Samples before cell_end_k lie in a cell known to be occupied (all of them without skipping).
+  std::int64_t cell_end_k = ctx.skipper ? 0 : n;
   bool opaque = false;
   std::int64_t k = 0;
   while (k < n && !opaque) {
     const std::uint64_t c0 = stage_ticks();
     int m = 0;
     while (m < kChunk && k < n && !opaque) {
-      std::int64_t run_end = n_full;  // the run stops at the short segment or the cell's exit
-      if (ctx.skipper) {
-        const float t = position(k);
-        if (t >= cell_end) {
+      if (k >= cell_end_k) {
+        const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, position(k));
+        const std::int64_t exit_k = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
+        if (cell.empty) {
           // Empty space: every sample up to the cell's exit classifies as transparent.
-          const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
-          if (cell.empty) {
-            const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
-            k = next > k ? next : k + 1;
-            continue;
-          }
-          cell_end = cell.t_exit;
+          k = exit_k > k ? exit_k : k + 1;
+          continue;
         }
-        const std::int64_t exit_k = first_sample_at_or_after(cell_end, t0, dt, offset, n);
-        run_end = exit_k < run_end ? exit_k : run_end;
+        cell_end_k = exit_k > k ? exit_k : k + 1;
       }
+      // The run stops at the short last segment or at the occupied cell's exit.
+      const std::int64_t run_end = cell_end_k < n_full ? cell_end_k : n_full;
       int run = 1;
       if (k < run_end) {
         const std::int64_t left = run_end - k;

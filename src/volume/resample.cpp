@@ -2,25 +2,9 @@
 
 #include <tbb/parallel_for.h>
 
-#include <cmath>
-#include <limits>
-
 #include "dasray/sampling.h"
 
 namespace dasray {
-namespace {
-
-template <class T>
-T to_scalar(float v) {
-  if constexpr (std::is_floating_point_v<T>) {
-    return static_cast<T>(v);
-  } else {
-    const float lo = float(std::numeric_limits<T>::lowest()), hi = float(std::numeric_limits<T>::max());
-    return static_cast<T>(std::lround(v < lo ? lo : (v > hi ? hi : v)));
-  }
-}
-
-}  // namespace
 
 Volume resample(const Volume& source, Dims dims) {
   const Dims n = source.dims();
@@ -40,7 +24,7 @@ Volume resample(const Volume& source, Dims dims) {
         for (std::int64_t i = 0; i < dims.x; ++i) {
           const Vec3f p{float(first.x + double(i) * ratio.x), float(first.y + double(j) * ratio.y),
                         float(first.z + double(k) * ratio.z)};
-          dst[out.index(i, j, k)] = to_scalar<T>(sample_trilinear(grid, p));
+          dst[out.index(i, j, k)] = to_voxel<T>(sample_trilinear(grid, p));
         }
     });
   });

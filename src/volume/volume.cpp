@@ -101,12 +101,7 @@ void Volume::set_value(std::int64_t i, std::int64_t j, std::int64_t k, double va
   const std::size_t n = index(i, j, k);
   visit_scalar(type_, [&](auto tag) {
     using T = decltype(tag);
-    if constexpr (std::is_integral_v<T>) {
-      const double lo = std::numeric_limits<T>::min(), hi = std::numeric_limits<T>::max();
-      data<T>()[n] = static_cast<T>(std::lround(std::clamp(value, lo, hi)));
-    } else {
-      data<T>()[n] = static_cast<T>(value);
-    }
+    data<T>()[n] = to_voxel<T>(value);
   });
 }
 

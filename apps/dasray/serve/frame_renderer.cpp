@@ -8,18 +8,7 @@
 
 namespace dasray::serve {
 
-void MovingScale::update(double render_ms) {
-  // Cost scales with the pixel count, i.e. 1 / divisor^2.
-  const double d = divisor_;
-  if (render_ms > kMovingBudgetMs * 1.15 && divisor_ < kMaxDivisor) {
-    ++divisor_;
-  } else if (divisor_ > 1) {
-    const double finer_ms = render_ms * (d * d) / ((d - 1) * (d - 1));
-    if (finer_ms < kMovingBudgetMs * 0.8) --divisor_;
-  }
-}
-
-std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, MovingScale& scale,
+std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms) {
   RenderParams p = render_params_for(view);
   const int divisor = view.moving ? scale.divisor() : 1;
@@ -29,7 +18,7 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
   const RenderResult r = render(scan.volume, tf, p, &scan.gradients, &scan.cells);
   if (r.stats.cancelled) return std::nullopt;
-  if (view.moving) scale.update(r.stats.times.total_ms);
+  if (view.moving) scale.record(r.stats.times.total_ms);
 
   const auto encode_start = std::chrono::steady_clock::now();
   const Image8 rgb = to_rgb8(r.image);

@@ -5,31 +5,25 @@
 #include <optional>
 #include <string>
 
+#include "dasray/progressive.h"
 #include "protocol.h"
 #include "scan_store.h"
 
 namespace dasray::serve {
 
-// The resolution divisor of moving frames, adapted per client so that a moving frame renders
-// in about kMovingBudgetMs (30 frames/s with time left to encode and send). Lowering the
-// resolution, not the sampling, keeps moving frames faithful to the still one.
-class MovingScale {
- public:
-  static constexpr double kMovingBudgetMs = 24;
-  // Below 1/4 of the canvas a moving frame blurs too much (measured: ~27 dB PSNR at 1/8 on
-  // the head CT); past that the frame rate drops instead.
-  static constexpr int kMaxDivisor = 4;
-  int divisor() const { return divisor_; }
-  // Feeds the time a moving frame took at the current divisor.
-  void update(double render_ms);
-
- private:
-  int divisor_ = 2;
-};
+// The resolution divisor of moving frames is adapted per client by the library's
+// ResolutionGovernor so that a moving frame renders in about kMovingBudgetMs (30 frames/s with
+// time left to encode and send). Lowering the resolution, not the sampling, keeps moving
+// frames faithful to the still one.
+inline constexpr double kMovingBudgetMs = 24;
+// Below 1/4 of the canvas a moving frame blurs too much (measured: ~27 dB PSNR at 1/8 on the
+// head CT); past that the frame rate drops instead.
+inline constexpr int kMaxMovingDivisor = 4;
+inline ResolutionGovernor make_moving_governor() { return ResolutionGovernor(kMovingBudgetMs, kMaxMovingDivisor); }
 
 // Renders `view` on `scan`; returns the binary frame message, or nothing when `cancel` stopped
 // the render. Throws Error for parameters the renderer refuses.
-std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, MovingScale& scale,
+std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms);
 
 }  // namespace dasray::serve

@@ -143,7 +143,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   beast::flat_buffer buffer_;
   ServerContext& ctx_;
   ClientId id_;
-  std::shared_ptr<MovingScale> scale_ = std::make_shared<MovingScale>();
+  std::shared_ptr<ResolutionGovernor> scale_ = std::make_shared<ResolutionGovernor>(make_moving_governor());
   std::deque<Outgoing> queue_;
   bool writing_ = false;
 };
