@@ -18,12 +18,14 @@ struct ServeOptions {
   std::string root;
   std::string host = "127.0.0.1";
   unsigned short port = 8080;
+  std::vector<std::string> allowed_hosts;
 };
 
 int run_serve(const ServeOptions& o) {
   serve::ServerOptions options;
   options.host = o.host;
   options.port = o.port;
+  options.allowed_hosts = o.allowed_hosts;
   if (!o.root.empty()) {
     if (!std::filesystem::is_directory(o.root))
       throw Error(ErrorKind::argument, "--root '" + o.root + "': not a folder");
@@ -57,6 +59,9 @@ void add_serve_command(CLI::App& app, Action& action) {
   o->source.add_options(*cmd);
   cmd->add_option("--root", o->root, "Folder whose scans the page's file picker lists (nothing outside it)");
   cmd->add_option("--host", o->host, "Address to bind (127.0.0.1; others need the printed token)");
+  cmd->add_option("--allow-host", o->allowed_hosts,
+                  "A host name the browser may use for this server besides its address and localhost "
+                  "(repeatable; other Host headers are refused: DNS rebinding)");
   cmd->add_option("--port", o->port, "TCP port (0 picks a free one; the URL printed says which)");
   cmd->callback([o, &action] { action = [o] { return run_serve(*o); }; });
 }

@@ -2,6 +2,9 @@
 // presets, path traversal in the file picker, the token on a non-loopback bind (127.0.0.2),
 // a client that disconnects mid-frame, four clients at once and a flood of camera events.
 // After each, the server must still answer; at the end it must exit cleanly on SIGTERM.
+// Then the Host/Origin checks (issue 14): a foreign page's WebSocket or API call is 403, a
+// DNS-rebinding Host is 403, --allow-host admits a named host, a client without Origin passes.
+import http from 'node:http';
 import { mkdirSync, mkdtempSync, readFileSync, symlinkSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -19,8 +22,8 @@ symlinkSync(path.join(base, 'secret.nii'), path.join(base, 'root', 'escape.nii')
 const small = { width: 64, height: 64, camera: { azimuth: 10 } };
 
 // A client: open(), send(obj), next() -> the next message ({text} or {header, bytes}).
-function client(url) {
-  const ws = new WebSocket(url.replace(/^http/, 'ws').replace(/\/(\?|$)/, '/ws$1'));
+function client(url, wsOptions = {}) {
+  const ws = new WebSocket(url.replace(/^http/, 'ws').replace(/\/(\?|$)/, '/ws$1'), wsOptions);
   const inbox = [], waiters = [];
   ws.on('message', (data, binary) => {
     let m;
@@ -163,6 +166,55 @@ try {
   allowed.ws.close();
   const exit2 = await stopServer(guarded);
   check(exit2 === 0, `the 127.0.0.2 server exits cleanly (code ${exit2})`);
+} catch (e) {
+  console.log(`FAIL ${e.stack}`);
+  code = 1;
+}
+
+// GET `url` with exactly these extra headers (node:http lets Host and Origin be set); the
+// status code, or the error.
+function rawGet(url, headers) {
+  return new Promise((resolve) => {
+    const u = new URL(url);
+    const req = http.request({ host: u.hostname, port: u.port, path: u.pathname + u.search, headers }, (res) => {
+      res.resume();
+      resolve(res.statusCode);
+    });
+    req.on('error', (e) => resolve(e.message));
+    req.end();
+  });
+}
+const upgradeHeaders = { Connection: 'Upgrade', Upgrade: 'websocket', 'Sec-WebSocket-Version': '13',
+  'Sec-WebSocket-Key': 'dGhlIHNhbXBsZSBub25jZQ==' };
+
+// Host and Origin on loopback.
+try {
+  const s = await startServer(opt.dasray, ['--phantom', 'sphere', '--phantom-size', '32', '--allow-host', 'viewer.test']);
+  const u = new URL(s.url);
+  const own = u.origin;  // http://127.0.0.1:PORT
+  const ws = `${own}/ws`;
+  check(await rawGet(ws, { ...upgradeHeaders, Origin: 'http://evil.example' }) === 403, 'foreign Origin on /ws -> 403');
+  check(await rawGet(`${own}/api/info`, { Origin: 'http://evil.example' }) === 403, 'foreign Origin on /api/info -> 403');
+  check(await rawGet(`${own}/api/info`, { Host: `evil.example:${u.port}` }) === 403, 'rebinding Host on /api/info -> 403');
+  check(await rawGet(ws, { ...upgradeHeaders, Host: `evil.example:${u.port}`, Origin: `http://evil.example:${u.port}` }) === 403,
+    'rebinding Host (with its own Origin) on /ws -> 403');
+  check(await rawGet(`${own}/api/info`, { Host: `localhost:${u.port}` }) === 200, 'Host localhost:PORT -> 200');
+  check(await rawGet(`${own}/api/info`, { Host: `viewer.test:${u.port}` }) === 200, '--allow-host viewer.test admits Host viewer.test');
+  check(await rawGet(`${own}/api/info`, { Host: `viewer.test:${u.port}`, Origin: `http://viewer.test:${u.port}` }) === 200,
+    '--allow-host viewer.test admits its own Origin');
+  check(/refused .*evil\.example/.test(s.stderr()), 'each refusal is logged in one line');
+
+  const foreign = client(s.url, { origin: 'http://evil.example' });
+  const refused = await foreign.open().then(() => 'open', (e) => e.message);
+  check(refused.includes('403'), `a WebSocket with a foreign Origin is refused (${refused})`);
+  for (const [what, o] of [['no Origin', {}], ['its own Origin', { origin: own }]]) {
+    const c = client(s.url, o);
+    await c.open();
+    c.send({ type: 'view', seq: 7, ...small });
+    check((await frame(c)).seq === 7, `a WebSocket with ${what} gets frames`);
+    c.ws.close();
+  }
+  check(await stopServer(s) === 0, 'the Host/Origin server exits cleanly');
 } catch (e) {
   console.log(`FAIL ${e.stack}`);
   code = 1;

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "access_policy.h"
 #include "assets.h"
 #include "dasray/error.h"
 #include "dasray/transfer_function.h"
@@ -92,10 +93,7 @@ Target parse_target(std::string_view target) {
 bool token_ok(const Target& target, const std::string& required_token) {
   if (required_token.empty()) return true;
   const auto it = target.query.find("token");
-  if (it == target.query.end() || it->second.size() != required_token.size()) return false;
-  unsigned diff = 0;  // compare every byte: no early exit to time
-  for (std::size_t i = 0; i < required_token.size(); ++i) diff |= unsigned(it->second[i] ^ required_token[i]);
-  return diff == 0;
+  return it != target.query.end() && constant_time_equal(it->second, required_token);
 }
 
 Reply route(const std::string& method, const Target& target, ServerContext& ctx) {

@@ -11,6 +11,7 @@
 #include <deque>
 #include <memory>
 
+#include "access_policy.h"
 #include "dasray/error.h"
 #include "frame_renderer.h"
 #include "http_routes.h"
@@ -150,7 +151,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, ServerContext& ctx) : stream_(std::move(socket)), ctx_(ctx) {}
+  HttpSession(tcp::socket&& socket, ServerContext& ctx, std::shared_ptr<const AccessPolicy> policy)
+      : stream_(std::move(socket)), ctx_(ctx), policy_(std::move(policy)) {}
   void run() { read(); }
 
  private:
@@ -171,6 +173,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     }
     http::request<http::string_body> request = parser_->release();
     const Target target = parse_target(std::string_view(request.target().data(), request.target().size()));
+    if (!allowed(request)) return reply_error(403, "refused: this server answers only its own pages (see the server's log)");
     if (websocket::is_upgrade(request) && target.path == "/ws") {
       if (!token_ok(target, ctx_.options().token)) return reply_error(403, "missing or wrong access token");
       stream_.expires_never();
@@ -186,6 +189,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (request.method() != http::verb::head) response->body() = reply.body;
     response->prepare_payload();
     write(response);
+  }
+
+  // The Host and Origin checks (access_policy.h), before anything is read or upgraded; a
+  // refusal is logged in one line, since the page that was refused never shows it.
+  bool allowed(const http::request<http::string_body>& request) {
+    const auto header = [&](http::field f) -> std::optional<std::string_view> {
+      const auto it = request.find(f);
+      if (it == request.end()) return std::nullopt;
+      return std::string_view(it->value().data(), it->value().size());
+    };
+    const AccessDecision d = check_access(*policy_, header(http::field::host).value_or(""), header(http::field::origin));
+    if (d.allowed) return true;
+    beast::error_code ec;
+    const auto peer = stream_.socket().remote_endpoint(ec);
+    std::fprintf(stderr, "dasray serve: refused %s %s from %s: %s\n", std::string(request.method_string()).c_str(),
+                 std::string(request.target().substr(0, 200)).c_str(),
+                 ec ? "?" : peer.address().to_string().c_str(), d.reason.c_str());
+    return false;
   }
 
   void reply_error(int status, const std::string& message) {
@@ -213,6 +234,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   ServerContext& ctx_;
+  std::shared_ptr<const AccessPolicy> policy_;
 };
 
 class Listener : public std::enable_shared_from_this<Listener> {
@@ -226,12 +248,15 @@ class Listener : public std::enable_shared_from_this<Listener> {
     if (ec)
       throw Error(ErrorKind::io, "cannot listen on " + endpoint.address().to_string() + ":" +
                                      std::to_string(endpoint.port()) + ": " + ec.message());
+
+    AccessPolicy policy{endpoint.address().to_string(), port(), ctx.options().allowed_hosts};
+    policy_ = std::make_shared<const AccessPolicy>(std::move(policy));
   }
   unsigned short port() const { return acceptor_.local_endpoint().port(); }
   void accept() {
     acceptor_.async_accept(net::make_strand(ioc_), [self = shared_from_this()](beast::error_code ec, tcp::socket s) {
       if (ec == net::error::operation_aborted) return;
-      if (!ec) std::make_shared<HttpSession>(std::move(s), self->ctx_)->run();
+      if (!ec) std::make_shared<HttpSession>(std::move(s), self->ctx_, self->policy_)->run();
       self->accept();
     });
   }
@@ -244,6 +269,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
   net::io_context& ioc_;
   tcp::acceptor acceptor_;
   ServerContext& ctx_;
+  std::shared_ptr<const AccessPolicy> policy_;
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@ struct ServerOptions {
   unsigned short port = 8080;
   std::optional<std::filesystem::path> root;  // the file picker's folder
   std::string token;                          // empty: no token required (loopback bind)
+  std::vector<std::string> allowed_hosts;     // --allow-host: more names the Host header may carry
 };
 
 // Loopback addresses that need no token: the default 127.0.0.1 and ::1 (and "localhost").
