@@ -37,6 +37,12 @@ if(NODE_EXECUTABLE)
         --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)
     set_tests_properties(e2e_${e2e} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
   endforeach()
+  # The soak (issue 14): 60 s of load on one server; DASRAY_SOAK_SECONDS changes the length.
+  set(DASRAY_SOAK_SECONDS 60 CACHE STRING "How long e2e_soak runs")
+  add_test(NAME e2e_soak
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/soak.test.mjs --seconds ${DASRAY_SOAK_SECONDS}
+      --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)
+  set_tests_properties(e2e_soak PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE LABELS soak)
 endif()
 # The bench spec parser lives in the CLI (apps/dasray); its test compiles the sources it needs.
 target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_spec.cpp
