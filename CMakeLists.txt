@@ -14,6 +14,8 @@ option(DASRAY_BUILD_TESTS "Build the GoogleTest suite" ${is_top_level})
 option(DASRAY_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${is_top_level})
 option(DASRAY_WERROR "Treat warnings as errors" OFF)
 option(DASRAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DASRAY_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
+option(DASRAY_COVERAGE "Build with gcov line coverage (the coverage preset)" OFF)
 
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
@@ -32,6 +34,14 @@ if(DASRAY_SANITIZE)
   target_compile_options(dasray_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(dasray_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(DASRAY_TSAN)
+  target_compile_options(dasray_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(dasray_warnings INTERFACE -fsanitize=thread)
+endif()
+if(DASRAY_COVERAGE)
+  target_compile_options(dasray_warnings INTERFACE --coverage)
+  target_link_options(dasray_warnings INTERFACE --coverage)
 endif()
 
 # One source folder per stage; new files are picked up without editing this list.
