@@ -42,7 +42,8 @@ if(NODE_EXECUTABLE)
   add_test(NAME e2e_soak
     COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/soak.test.mjs --seconds ${DASRAY_SOAK_SECONDS}
       --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)
-  set_tests_properties(e2e_soak PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE LABELS soak)
+  # asan_slow: the asan preset leaves it out (its server code runs under ASan in e2e_server_robustness).
+  set_tests_properties(e2e_soak PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE LABELS "soak;asan_slow")
 endif()
 # The bench spec parser lives in the CLI (apps/dasray); its test compiles the sources it needs.
 target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_spec.cpp

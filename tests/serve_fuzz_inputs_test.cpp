@@ -40,7 +40,7 @@ TEST(ProtocolFuzzInputs, EveryKeptInputIsParsedOrRefusedAndPathsStayInside) {
     const fs::path dir = fs::path(DASRAY_SOURCE_DIR) / "fuzz" / folder / "protocol";
     if (!fs::is_directory(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.path().extension() == ".md") continue;  // notes, not inputs
+      if (entry.path().filename() == "NOTES.txt") continue;  // notes, not an input
       ++checked;
       try {
         const serve::ClientMessage m = serve::parse_client_message(slurp(entry.path()));
