@@ -274,8 +274,11 @@ TEST(MetricsCli, IdenticalAndConstantImages) {
             0)
       << out;
   const auto j = nlohmann::json::parse(out);
-  EXPECT_EQ(j.size(), 3u);
-  EXPECT_EQ(j["psnr"], "inf");
+  EXPECT_EQ(j.size(), 4u);  // psnr, lcc, ssim and the "nonfinite" flags
+  EXPECT_TRUE(j["psnr"].is_null());  // non-finite values are all null, with their kind beside
+  EXPECT_EQ(j["nonfinite"]["psnr"], "inf");
+  EXPECT_EQ(j["nonfinite"]["lcc"], "nan");
+  EXPECT_FALSE(j["nonfinite"].contains("ssim"));
   EXPECT_TRUE(j["lcc"].is_null());
   EXPECT_DOUBLE_EQ(j["ssim"].get<double>(), 1.0);
   ASSERT_EQ(test::run_cli("compare " + quote(dir / "g64_base.png") + " " + quote(dir / "g64_base.png"), &out), 0);

@@ -1,5 +1,7 @@
 #include "bench_report.h"
 
+#include "metric_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -91,12 +93,7 @@ std::string fmt(double v, const char* format = "%.1f") {
   return buffer;
 }
 
-double metric(const json& run, const char* key) {
-  if (!run.contains(key)) return NAN;
-  const json& v = run[key];
-  if (v.is_string()) return v == "inf" ? INFINITY : -INFINITY;
-  return v.is_number() ? v.get<double>() : NAN;
-}
+double metric(const json& run, const char* key) { return get_metric(run, key); }
 
 struct Column {
   std::string title;

@@ -128,13 +128,13 @@ Image8 difference_image(const GrayImage& reference, const GrayImage& image, doub
 
 json quality_json(const GrayImage& reference, const GrayImage& image) {
   json j;
-  for (const std::string& name : all_metric_names()) j[name] = json_metric_value(compare_metric(name, reference, image, nullptr));
+  for (const std::string& name : all_metric_names()) put_metric(j, name, compare_metric(name, reference, image, nullptr));
   return j;
 }
 
 json no_reference_json(const GrayImage& image) {
   json j;
-  for (const std::string& name : no_reference_metric_names()) j[name] = json_metric_value(no_reference_metric(name, image));
+  for (const std::string& name : no_reference_metric_names()) put_metric(j, name, no_reference_metric(name, image));
   return j;
 }
 

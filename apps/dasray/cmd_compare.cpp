@@ -21,7 +21,7 @@ namespace {
 void print_results(const std::vector<std::pair<std::string, double>>& results, bool json) {
   if (json) {
     nlohmann::ordered_json object = nlohmann::ordered_json::object();  // keys in output order
-    for (const auto& [name, value] : results) object[name] = json_metric_value(value);
+    for (const auto& [name, value] : results) put_metric(object, name, value);
     std::printf("%s\n", object.dump().c_str());
     return;
   }

@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "dasray/io_medical.h"
+#include "dasray/orientation.h"
 #include "volume_source.h"
 
 namespace dasray::cli {
@@ -96,6 +97,9 @@ int run_info(const InfoOptions& o) {
   const Volume v = o.source.load(&medical);
   const Summary s = summarize(v);
   const Vec3 sp = v.spacing_mm(), org = v.origin_mm();
+  const Mat3& dir = v.direction();
+  const std::string code = orientation_code(dir);
+  const std::string guess = o.source.orientation_guess();
   if (o.json) {
     nlohmann::json j = {{"dims", {v.dims().x, v.dims().y, v.dims().z}},
                         {"type", std::string(scalar_name(v.type()))},
@@ -107,7 +111,14 @@ int run_info(const InfoOptions& o) {
                         {"p01", s.p01},
                         {"median", s.p50},
                         {"p99", s.p99},
-                        {"histogram16", s.histogram}};
+                        {"histogram16", s.histogram},
+                        {"direction", {{dir.m[0][0], dir.m[0][1], dir.m[0][2]},
+                                       {dir.m[1][0], dir.m[1][1], dir.m[1][2]},
+                                       {dir.m[2][0], dir.m[2][1], dir.m[2][2]}}},
+                        {"orientation", code},
+                        {"orientation_from_header", guess.empty()}};
+    if (!medical.modality.empty()) j["modality"] = medical.modality;
+    if (!medical.description.empty()) j["description"] = medical.description;
     if (dicom) {
       j["series"] = series_json(series);
       j["series_uid"] = medical.series_uid;
@@ -133,6 +144,10 @@ int run_info(const InfoOptions& o) {
               std::string(scalar_name(v.type())).c_str());
   std::printf("  spacing  %g x %g x %g mm\n", sp.x, sp.y, sp.z);
   std::printf("  origin   %g, %g, %g mm\n", org.x, org.y, org.z);
+  // Rows are world L, P, S; columns the index axes i, j, k.
+  std::printf("  direction  [%g %g %g; %g %g %g; %g %g %g]  orientation %s%s\n", dir.m[0][0], dir.m[0][1], dir.m[0][2],
+              dir.m[1][0], dir.m[1][1], dir.m[1][2], dir.m[2][0], dir.m[2][1], dir.m[2][2], code.c_str(),
+              guess.empty() ? "" : ("  (" + guess + ")").c_str());
   std::printf("  range    %g .. %g  mean %.2f  p1 %.1f  median %.1f  p99 %.1f\n", v.value_min(), v.value_max(),
               s.mean, s.p01, s.p50, s.p99);
   std::printf("  histogram (16 bins over the range):");

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +10,9 @@
 #include "clip_options.h"
 #include "commands.h"
 #include "dasray/error.h"
+#include "dasray/first_picture.h"
 #include "dasray/image.h"
+#include "dasray/macrocell_grid.h"
 #include "dasray/render.h"
 #include "render_settings.h"
 #include "view_presets.h"
@@ -33,6 +36,9 @@ struct RenderOptions {
   double isovalue = NAN;
   bool no_jitter = false, no_early_termination = false, no_shading = false, no_skip_empty = false, shade_on_the_fly = false;
   bool stats = false, json = false;
+  std::string fit = "content";  // --fit: content (what the TF shows) or box (the volume or crop box)
+  bool strict = false;          // --strict: an empty image exits 1
+  bool angles_given = false;    // --azimuth, --elevation or --view given: keep the user's view
   RenderParams params;
 };
 
@@ -65,6 +71,19 @@ nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOpti
   return j;
 }
 
+// Fails before any work when `path` names a folder or its folder does not exist (the render
+// would otherwise be spent and the write fail at the end).
+void check_output_path(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::path target = path;
+  if (std::filesystem::is_directory(target, ec))
+    throw Error(ErrorKind::io, what + " '" + path + "' is a directory, expected a file name (e.g. " +
+                                   (target / "dasray.png").string() + ")");
+  const std::filesystem::path parent = target.parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+    throw Error(ErrorKind::io, "cannot write " + path + ": folder '" + parent.string() + "' does not exist");
+}
+
 int run_render(RenderOptions& o) {
   const auto [width, height] = parse_size(o.size);
   RenderParams& p = o.params;
@@ -84,12 +103,51 @@ int run_render(RenderOptions& o) {
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
 
+  check_output_path(o.output, "-o");
+  if (!o.float_output.empty()) check_output_path(o.float_output, "--float-output");
+
   const auto load_start = std::chrono::steady_clock::now();
-  const Volume volume = o.source.load();
+  MedicalInfo medical;
+  const Volume volume = o.source.load(&medical);
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  const TransferFunction tf = choose_transfer_function(o.tf, volume);
-  const RenderResult result = render(volume, tf, p);
+  if (const std::string guess = o.source.orientation_guess(); !guess.empty())
+    std::fprintf(stderr, "dasray: %s (set it with --orientation CODE or --flip x|y|z)\n", guess.c_str());
+  TransferFunction tf;
+  if (o.tf.tf_file.empty() && o.tf.window <= 0 && o.tf.preset.empty()) {
+    const FirstPicture first = choose_first_picture(volume, &medical, p.mode);
+    tf = first.tf;
+    if (std::isnan(p.isovalue) && !p.enhance) p.isovalue = first.isovalue;
+    std::fprintf(stderr, "dasray: %s\n", first.reason.c_str());
+  } else {
+    tf = choose_transfer_function(o.tf, volume);
+  }
+  if (!o.angles_given) {
+    std::string why;
+    p.camera = default_view_for_shape(volume, p.camera, &why);
+    if (!why.empty()) std::fprintf(stderr, "dasray: %s\n", why.c_str());
+  }
+  MacrocellGrid cells;
+  if (o.fit == "content" && !p.enhance) {
+    cells = MacrocellGrid(volume);
+    const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
+    const std::optional<Box> visible = visible_index_box(volume, cells, tf, p.mode, iso, p.crop);
+    p.camera = fit_camera_to_box(p.camera, volume, visible ? *visible : crop_index_box(volume, p.crop), width, height);
+  } else if (p.crop) {
+    // --fit box with a crop: the crop box's bounding sphere, so the kept part is centred.
+    const Box b = crop_index_box(volume, p.crop);
+    const Vec3 half = mul((b.hi - b.lo) * 0.5, volume.spacing_mm());
+    if (b.hi.x > b.lo.x && b.hi.y > b.lo.y && b.hi.z > b.lo.z) {
+      p.camera.fit_center_mm = volume.origin_mm() + volume.direction() * mul((b.lo + b.hi) * 0.5, volume.spacing_mm());
+      p.camera.fit_radius_mm = length(half);
+    }
+  }
+  const RenderResult result = render(volume, tf, p, nullptr, cells.empty() ? nullptr : &cells);
+  const bool empty = image_is_empty(result.image);
+  if (empty)
+    std::fprintf(stderr, "dasray: warning: the image is empty: %s%s\n",
+                 empty_render_reason(volume, tf, p, result.stats.isovalue).c_str(),
+                 o.strict ? " (--strict: exit 1)" : "");
 
   write_png(o.output, to_rgb8(result.image));
   if (!o.float_output.empty()) write_float_image(o.float_output, result.image);
@@ -100,7 +158,7 @@ int run_render(RenderOptions& o) {
                 o.mode.c_str(), tf.name().c_str());
     print_stats(result.stats, load_ms);
   }
-  return 0;
+  return empty && o.strict ? 1 : 0;
 }
 
 }  // namespace
@@ -137,7 +195,9 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"nearest", "trilinear"}));
   cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
       ->check(CLI::IsMember({"trilinear", "nearest"}));
-  cmd->add_option("--preset", o->tf.preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
+  cmd->add_option("--preset", o->tf.preset,
+                  "ct-bone, ct-soft, ct-angio, ct-lung (HU); mr-default, mr-mip, gray, gray-mip (foreground "
+                  "percentiles). Default: chosen from the modality and range, printed on stderr");
   cmd->add_option("--tf", o->tf.tf_file, "Transfer function JSON file");
   cmd->add_option("--window", o->tf.window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
   cmd->add_option("--level", o->tf.level, "Grey window centre (data units)");
@@ -162,11 +222,19 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_flag("--no-skip-empty", o->no_skip_empty,
                 "Sample empty macrocells too (for DAS: the paper's step rule alone, no safe skipping)");
   cmd->add_flag("--no-shading", o->no_shading, "Emission only, no Blinn-Phong");
-  cmd->add_option("-o,--output", o->output, "Output PNG");
+  cmd->add_option("-o,--output", o->output, "Output PNG (default: ./dasray.png)");
+  cmd->add_option("--fit", o->fit,
+                  "Framing: content (the box of what the transfer function shows fills ~80 % of the frame; default) "
+                  "or box (the volume's, or the crop's, bounding sphere)")
+      ->check(CLI::IsMember({"content", "box"}));
+  cmd->add_flag("--strict", o->strict, "Exit 1 when the image is empty (nothing visible was met), after the warning");
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
-  cmd->callback([o, &action] { action = [o] { return run_render(*o); }; });
+  cmd->callback([o, cmd, &action] {
+    o->angles_given = cmd->count("--azimuth") + cmd->count("--elevation") + cmd->count("--view") > 0;
+    action = [o] { return run_render(*o); };
+  });
 }
 
 }  // namespace dasray::cli

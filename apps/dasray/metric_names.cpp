@@ -57,11 +57,11 @@ double compare_metric(const std::string& name, const GrayImage& a, const GrayIma
   return no_reference_metric(name, b);
 }
 
-// JSON has no infinity or NaN: +-inf become the strings "inf" / "-inf", undefined becomes null.
 nlohmann::ordered_json json_metric_value(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (!std::isfinite(v)) return nullptr;
   return v;
 }
+
+const char* nonfinite_kind(double v) { return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"; }
 
 }  // namespace dasray::cli

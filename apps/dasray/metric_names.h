@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 // The metric names `dasray compare` and `dasray metrics` print and `dasray bench` records,
 // so their JSON keys are the same everywhere. Definitions: docs/METRICS.md.
 #include <nlohmann/json.hpp>
@@ -20,7 +21,28 @@ double no_reference_metric(const std::string& name, const GrayImage& image);
 // ones honour `mask` when given.
 double compare_metric(const std::string& name, const GrayImage& a, const GrayImage& b, const Mask* mask);
 
-// JSON has no infinity or NaN: +-inf become the strings "inf" / "-inf", undefined becomes null.
+// JSON has no infinity or NaN. Every non-finite value is written the same way: null under its
+// name, and its kind ("inf", "-inf" or "nan") under "nonfinite" {name: kind}, so that a reader
+// that only wants numbers skips nulls and one that cares can tell +inf (identical images) from
+// undefined. docs/METRICS.md states this.
 nlohmann::ordered_json json_metric_value(double v);
+const char* nonfinite_kind(double v);
+template <class Json>
+void put_metric(Json& object, const std::string& name, double v) {
+  object[name] = json_metric_value(v);
+  if (!std::isfinite(v)) object["nonfinite"][name] = nonfinite_kind(v);
+}
+// The value put_metric wrote back as a double (NaN where absent).
+template <class Json>
+double get_metric(const Json& object, const std::string& name) {
+  if (!object.contains(name)) return NAN;
+  const auto& v = object[name];
+  if (v.is_number()) return v.template get<double>();
+  if (object.contains("nonfinite") && object["nonfinite"].contains(name)) {
+    const std::string kind = object["nonfinite"][name];
+    return kind == "inf" ? INFINITY : kind == "-inf" ? -INFINITY : NAN;
+  }
+  return NAN;
+}
 
 }  // namespace dasray::cli

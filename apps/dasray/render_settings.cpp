@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "dasray/error.h"
+#include "dasray/first_picture.h"
 
 namespace dasray::cli {
 namespace {
@@ -45,9 +46,7 @@ Filter parse_filter(const std::string& name, const std::string& what) {
 
 std::string filter_name(Filter filter) { return filter == Filter::nearest ? "nearest" : "trilinear"; }
 
-std::string default_preset(const Volume& volume) {
-  return volume.value_min() <= -900 && volume.value_max() >= 300 ? "ct-bone" : "gray";
-}
+std::string default_preset(const Volume& volume) { return default_preset_name(volume); }
 
 TransferFunction choose_transfer_function(const TransferChoice& c, const Volume& volume) {
   if (!c.tf_file.empty()) return load_transfer_function(c.tf_file);

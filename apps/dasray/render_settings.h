@@ -22,7 +22,8 @@ Filter parse_filter(const std::string& name, const std::string& what = "filter")
 std::string filter_name(Filter filter);
 
 // How a command picks its transfer function: a TF file, else a grey window, else a preset
-// (default: ct-bone for Hounsfield data, gray for anything else).
+// (default: default_preset_name, dasray/first_picture.h: ct-bone for Hounsfield data, the
+// percentile gray for anything else).
 struct TransferChoice {
   std::string preset;
   std::string tf_file;

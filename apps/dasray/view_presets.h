@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dasray/camera.h"
+#include "dasray/first_picture.h"
 #include "dasray/error.h"
 
 namespace CLI {
@@ -68,8 +69,8 @@ inline void apply_view(std::string_view name, CameraParams& camera) {
   const double elevation = v.elevation_deg + camera.elevation_deg;
   if (elevation < -90 || elevation > 90)
     throw Error(ErrorKind::argument, "--view " + std::string(name) + " with --elevation " +
-                                         std::to_string(camera.elevation_deg) + " gives elevation " +
-                                         std::to_string(elevation) + ", expected -90 to 90");
+                                         number_text(camera.elevation_deg) + " gives elevation " +
+                                         number_text(elevation) + ", expected -90 to 90");
   camera.azimuth_deg += v.azimuth_deg;
   camera.elevation_deg = elevation;
 }

@@ -25,6 +25,8 @@ struct VolumeSource {
   std::string series_uid;                // DICOM: --series UID (empty: the series with most slices)
   bool allow_irregular_spacing = false;  // DICOM: --allow-irregular-spacing
   std::vector<std::int64_t> resample_dims;  // --resample X,Y,Z (empty: as stored)
+  std::string orientation;                  // --orientation CODE (empty: the header's)
+  std::vector<std::string> flips;           // --flip x|y|z, in order
 
   void add_options(CLI::App& command);
   // Whether `input` goes to the DICOM reader: a folder, a .dcm/.dicom file, or a file that
@@ -38,6 +40,11 @@ struct VolumeSource {
   Volume load(MedicalInfo* info = nullptr) const;
   Volume load_as_stored(MedicalInfo* info) const;
   std::string describe() const { return input.empty() ? "phantom " + phantom : input; }
+  // Empty when the header (or --orientation) gives the voxel-to-patient mapping; else the line
+  // to print: "no orientation in header: assuming LPS, +z superior".
+  std::string orientation_guess() const;
+  // load() reads NIfTI and .inv3 through their medical readers too, so `info` gets their
+  // description and window.
 };
 
 }  // namespace dasray::cli

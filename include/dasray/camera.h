@@ -33,6 +33,10 @@ struct CameraParams {
   // Pan: moves the eye (and so the point looked at) along the image's right and up axes, in
   // units of the fitted bounding-sphere radius (0.5 shifts the volume half a radius left/down).
   double pan_x = 0, pan_y = 0;
+  // What Camera::fit frames: when fit_radius_mm > 0, the sphere (fit_center_mm, fit_radius_mm)
+  // instead of the volume's bounding sphere (framing to the visible content or a crop).
+  Vec3 fit_center_mm{0, 0, 0};
+  double fit_radius_mm = 0;
 };
 
 class Camera {

@@ -74,6 +74,7 @@ Camera::Camera(const CameraParams& params, Vec3 center, double radius, int width
 }
 
 Camera Camera::fit(const CameraParams& params, const Volume& volume, int width, int height) {
+  if (params.fit_radius_mm > 0) return Camera(params, params.fit_center_mm, params.fit_radius_mm, width, height);
   return Camera(params, world_center(volume), world_radius(volume), width, height);
 }
 

@@ -1,14 +1,21 @@
 // Built-in transfer functions. CT presets are in Hounsfield units, following the usual
 // radiology ranges (air < -900, lung -900..-500, fat -100, soft tissue 20..80, contrast-filled
-// vessels 150..500, bone 300..2000); `gray` adapts to the volume's own value range.
+// vessels 150..500, bone 300..2000); `gray`, `gray-mip`, `mr-default` and `mr-mip` adapt to the
+// volume's foreground percentiles (percentile_presets.cpp).
 #include "dasray/error.h"
+#include "dasray/first_picture.h"
 #include "dasray/transfer_function.h"
 
 namespace dasray {
 
-std::vector<std::string> preset_names() { return {"ct-bone", "ct-soft", "ct-angio", "ct-lung", "gray"}; }
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names = {"ct-bone", "ct-soft", "ct-angio", "ct-lung"};
+  for (const std::string& n : percentile_preset_names()) names.push_back(n);
+  return names;
+}
 
 TransferFunction make_preset(std::string_view name, const Volume& volume) {
+  if (auto percentile = make_percentile_preset(name, volume)) return *percentile;
   if (name == "ct-bone")
     return TransferFunction({{150, {0.80f, 0.55f, 0.45f, 0.00f}},
                              {300, {0.90f, 0.75f, 0.60f, 0.06f}},
@@ -35,11 +42,6 @@ TransferFunction make_preset(std::string_view name, const Volume& volume) {
                              {-600, {0.85f, 0.55f, 0.50f, 0.02f}},
                              {-450, {0.90f, 0.60f, 0.55f, 0.00f}}},
                             "ct-lung");
-  if (name == "gray") {
-    // Ignore the lowest 10 % of the range (air / background) and ramp to white.
-    const double lo = volume.value_min(), hi = volume.value_max() > lo ? volume.value_max() : lo + 1;
-    return TransferFunction({{lo + 0.10 * (hi - lo), {0, 0, 0, 0}}, {hi, {1, 1, 1, 0.25f}}}, "gray");
-  }
   std::string valid;
   for (const auto& n : preset_names()) valid += (valid.empty() ? "" : ", ") + n;
   throw Error(ErrorKind::argument, "unknown preset '" + std::string(name) + "', expected one of: " + valid);

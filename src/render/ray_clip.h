@@ -10,6 +10,7 @@
 
 #include "dasray/camera.h"
 #include "dasray/error.h"
+#include "dasray/first_picture.h"
 #include "dasray/render.h"
 #include "ray_context.h"
 
@@ -24,7 +25,7 @@ inline void validate_clip(const RenderParams& p) {
     for (int a = 0; a < 3; ++a)
       if (!(std::isfinite(lo[a]) && std::isfinite(hi[a]) && lo[a] <= hi[a]))
         throw Error(ErrorKind::argument, std::string("crop box: expected finite ") + "xyz"[a] + "0 <= " + "xyz"[a] +
-                                             "1, got " + std::to_string(lo[a]) + ", " + std::to_string(hi[a]));
+                                             "1, got " + number_text(lo[a]) + ", " + number_text(hi[a]));
   }
   if (p.clip) {
     const ClipPlane& c = *p.clip;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "dasray/first_picture.h"
+
 namespace dasray::serve {
 
 std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, int id, double load_ms) {
@@ -13,8 +15,8 @@ std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, 
   scan->load_ms = load_ms;
   scan->gradients = GradientTable(volume);
   scan->cells = MacrocellGrid(volume);
-  // The same choice as `dasray render`: CT presets need Hounsfield units.
-  scan->default_preset = volume.value_min() <= -900 && volume.value_max() >= 300 ? "ct-bone" : "gray";
+  // The same rule as `dasray render` (dasray/first_picture.h): CT presets need Hounsfield units.
+  scan->default_preset = default_preset_name(volume);
   scan->histogram_lo = volume.value_min();
   scan->histogram_hi = volume.value_max() > volume.value_min() ? volume.value_max() : volume.value_min() + 1;
   scan->histogram.assign(256, 0);
