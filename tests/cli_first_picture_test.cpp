@@ -170,8 +170,8 @@ TEST(CliFirstPicture, InfoPrintsTheDirectionAndSaysWhenItGuesses) {
 }
 
 // A phantom with a marker at the patient's left-superior corner, stored with RAS-like axes
-// (i to the right, k to inferior: "RAI"). Written without orientation (raw) and read with
-// --orientation RAI, or with --flip, it renders exactly like the oriented original.
+// (i to the right, j posterior, k inferior: "RPI"). Written without orientation (raw) and read with
+// --orientation RPI, or with --flip, it renders exactly like the oriented original.
 TEST(CliFirstPicture, OrientationAndFlipRoundTrip) {
   const fs::path dir = dasray::test::temp_dir();
   const int n = 24;
@@ -190,20 +190,20 @@ TEST(CliFirstPicture, OrientationAndFlipRoundTrip) {
     std::ofstream out(raw, std::ios::binary);
     out.write(reinterpret_cast<const char*>(v.bytes().data()), std::streamsize(v.bytes().size()));
   }
-  // The oriented original: the same voxels with direction RAI about the same centre.
+  // The oriented original: the same voxels with direction RPI about the same centre.
   dasray::Volume oriented = v;
-  dasray::Mat3 rai{};
-  rai.m[0][0] = -1, rai.m[1][1] = 1, rai.m[2][2] = -1;
-  oriented.set_direction(rai);
+  dasray::Mat3 rpi{};
+  rpi.m[0][0] = -1, rpi.m[1][1] = 1, rpi.m[2][2] = -1;
+  oriented.set_direction(rpi);
   const dasray::Vec3 centre{11.5, 11.5, 11.5};
-  oriented.set_origin_mm(centre - rai * centre);
+  oriented.set_origin_mm(centre - rpi * centre);
   const fs::path nrrd = dir / "oriented.nrrd";
   dasray::write_nrrd(nrrd, oriented);
   const std::string opts = " --size 48x48 --preset gray --azimuth 20 --elevation 10 --fit box";
   const std::string layout = " --dims 24,24,24 --type uint8";
   std::string text;
   ASSERT_EQ(0, run_cli("render " + q(nrrd) + opts + " -o " + q(dir / "a.png"), &text)) << text;
-  ASSERT_EQ(0, run_cli("render " + q(raw) + layout + " --orientation RAI" + opts + " -o " + q(dir / "b.png"), &text))
+  ASSERT_EQ(0, run_cli("render " + q(raw) + layout + " --orientation RPI" + opts + " -o " + q(dir / "b.png"), &text))
       << text;
   ASSERT_EQ(0, run_cli("render " + q(raw) + layout + " --flip x --flip z" + opts + " -o " + q(dir / "c.png"), &text))
       << text;

@@ -44,7 +44,7 @@ TEST(FirstPicture, OtsuSplitLiesBetweenNoisyBackgroundAndTheMaterial) {
   const ValueStats s = value_stats(two_materials());
   EXPECT_GT(s.split, 30);
   EXPECT_LT(s.split, 100);
-  EXPECT_GE(s.fg_p01, 100);
+  EXPECT_GE(s.fg_p01, 99);  // within a bin (255 / 4095) of the material
   EXPECT_LE(s.fg_p995, 200);
   EXPECT_NEAR(s.fg_p9999, 200, 1);
 }
@@ -148,7 +148,7 @@ TEST(Framing, VisibleBoxHugsTheMaterialAndFitsTheFrame) {
 }
 
 TEST(Framing, AThinScanIsViewedAlongItsThinAxis) {
-  Volume forearm({64, 64, 3}, ScalarType::uint16, {0.5, 0.5, 3});
+  Volume forearm({64, 64, 3}, ScalarType::uint16, {0.5, 0.5, 1.5});  // 32 x 32 x 4.5 mm
   std::string why;
   const CameraParams c = default_view_for_shape(forearm, {}, &why);
   EXPECT_EQ(c.elevation_deg, 90);

@@ -122,6 +122,10 @@ int run_render(RenderOptions& o) {
   } else {
     tf = choose_transfer_function(o.tf, volume);
   }
+  if (std::string why; !o.no_shading && too_few_slices_to_shade(volume, &why)) {
+    p.shading.enabled = false;
+    std::fprintf(stderr, "dasray: %s\n", why.c_str());
+  }
   if (!o.angles_given) {
     std::string why;
     p.camera = default_view_for_shape(volume, p.camera, &why);
@@ -131,8 +135,10 @@ int run_render(RenderOptions& o) {
   if (o.fit == "content" && !p.enhance) {
     cells = MacrocellGrid(volume);
     const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
-    const std::optional<Box> visible = visible_index_box(volume, cells, tf, p.mode, iso, p.crop);
-    p.camera = fit_camera_to_box(p.camera, volume, visible ? *visible : crop_index_box(volume, p.crop), width, height);
+    std::vector<Vec3> points;
+    const std::optional<Box> visible = visible_index_box(volume, cells, tf, p.mode, iso, p.crop, &points);
+    p.camera = visible ? fit_camera_to_points(p.camera, volume, points, width, height)
+                       : fit_camera_to_box(p.camera, volume, crop_index_box(volume, p.crop), width, height);
   } else if (p.crop) {
     // --fit box with a crop: the crop box's bounding sphere, so the kept part is centred.
     const Box b = crop_index_box(volume, p.crop);

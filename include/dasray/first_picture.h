@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dasray/camera.h"
 #include "dasray/io_medical.h"
@@ -56,23 +57,33 @@ std::vector<std::string> percentile_preset_names();
 TransferFunction make_ramp_preset(double lo, double hi, float max_opacity, std::string name);
 
 // --- framing ---------------------------------------------------------------------------------
-// The index-space box of the voxels visible under `tf` and `mode` (composite: opacity >= 1 % of
+// The index-space box of the voxels visible under `tf` and `mode` (composite: opacity >= 10 % of
 // the TF's largest; iso modes: above `isovalue`; MIP: above 4 % of the window), inside the crop
 // box. Only voxels of the macrocells the occupancy marks are read. Ignores the 0.1 % outermost
 // visible voxels on each axis, so a speck of noise does not stretch the box. nullopt when
 // nothing is visible.
+// With `points`, also a sample of the visible voxels inside that box (index space, at most about
+// `max_points`), for fitting the camera to the object's silhouette rather than its box.
 std::optional<Box> visible_index_box(const Volume& volume, const MacrocellGrid& cells, const TransferFunction& tf,
-                                     RenderMode mode, double isovalue, const std::optional<CropBox>& crop);
+                                     RenderMode mode, double isovalue, const std::optional<CropBox>& crop,
+                                     std::vector<Vec3>* points = nullptr, std::size_t max_points = 200000);
 // The crop box alone in index space (the whole volume without one).
 Box crop_index_box(const Volume& volume, const std::optional<CropBox>& crop);
 // `params` with fit_center/fit_radius set so that `index_box` of `volume` spans `fill` of the
 // frame's limiting side from that view.
 CameraParams fit_camera_to_box(const CameraParams& params, const Volume& volume, const Box& index_box, int width,
-                               int height, double fill = 0.85);
+                               int height, double fill = 0.8);
+// The same for a set of index-space points (each voxel taken as its centre +- half a voxel):
+// the farthest point's projection spans `fill` of the half frame. Empty `points`: unchanged.
+CameraParams fit_camera_to_points(const CameraParams& params, const Volume& volume, const std::vector<Vec3>& points,
+                                  int width, int height, double fill = 0.8);
 // When one world extent of the volume is under a quarter of the next larger one, the view
 // along that axis (from above for a thin z, from the left for a thin x); else the default
 // anterior view. `why` gets a one-line reason when the view changes.
 CameraParams default_view_for_shape(const Volume& volume, CameraParams params, std::string* why);
+// True for a volume under 8 voxels along some axis (the 3-slice forearm scout): its gradients
+// are meaningless, so the default picture is emission only. `why` gets the line to print.
+bool too_few_slices_to_shade(const Volume& volume, std::string* why);
 
 // --- empty renders ---------------------------------------------------------------------------
 // True when no pixel of `image` received any opacity.

@@ -29,18 +29,20 @@ Box crop_index_box(const Volume& volume, const std::optional<CropBox>& crop) {
 }
 
 std::optional<Box> visible_index_box(const Volume& volume, const MacrocellGrid& cells, const TransferFunction& tf,
-                                     RenderMode mode, double isovalue, const std::optional<CropBox>& crop) {
+                                     RenderMode mode, double isovalue, const std::optional<CropBox>& crop,
+                                     std::vector<Vec3>* points, std::size_t max_points) {
   const bool iso = mode == RenderMode::iso || mode == RenderMode::das_iso;
   const double t = std::isnan(isovalue) ? tf.first_opaque_value() : isovalue;
   // Which values are visible: above the isovalue (iso modes), above 4 % of the MIP window, or
-  // with at least 1 % of the TF's largest opacity (composite; a faint fringe does not count).
+  // with at least 10 % of the TF's largest opacity (composite; a faint fringe, which renders
+  // nearly black, does not count).
   std::vector<std::uint8_t> visible(cells.cell_count(), 0);
   float max_opacity = 0;
   for (const TfPoint& point : tf.points()) max_opacity = std::max(max_opacity, point.color.a);
   auto value_visible = [&](double v) {
     if (iso) return v > t;
     if (mode == RenderMode::mip) return v > tf.value_lo() + 0.04 * (tf.value_hi() - tf.value_lo());
-    return tf.evaluate(v).a >= 0.01f * max_opacity && max_opacity > 0;
+    return tf.evaluate(v).a >= 0.10f * max_opacity && max_opacity > 0;
   };
   // Cells first (their range says whether any voxel can be visible), then the voxels of those
   // cells, so the box is exact to the voxel at the cost of the occupied cells only.
@@ -92,7 +94,60 @@ std::optional<Box> visible_index_box(const Volume& volume, const MacrocellGrid& 
     box.lo[a] = double(first) - 0.5;
     box.hi[a] = double(last) + 0.5;
   }
+  if (points) {
+    // A second pass over the occupied cells inside the box, every `stride`-th visible voxel.
+    points->clear();
+    const std::int64_t stride = std::max<std::int64_t>(1, std::int64_t(total / double(max_points)) + 1);
+    std::int64_t seen = 0;
+    visit_scalar(volume.type(), [&](auto tag) {
+      using T = decltype(tag);
+      const T* voxels = volume.data<T>();
+      for (std::int64_t k = std::int64_t(box.lo.z + 0.5); k <= std::int64_t(box.hi.z - 0.5); ++k)
+        for (std::int64_t j = std::int64_t(box.lo.y + 0.5); j <= std::int64_t(box.hi.y - 0.5); ++j)
+          for (std::int64_t i = std::int64_t(box.lo.x + 0.5); i <= std::int64_t(box.hi.x - 0.5); ++i) {
+            if (!visible[cells.index(int(i / n), int(j / n), int(k / n))]) {
+              i = (i / n) * n + n - 1;  // jump to the cell's last voxel on this row
+              continue;
+            }
+            if (value_visible(double(voxels[volume.index(i, j, k)])) && seen++ % stride == 0)
+              points->push_back({double(i), double(j), double(k)});
+          }
+    });
+  }
   return box;
+}
+
+CameraParams fit_camera_to_points(const CameraParams& params, const Volume& volume, const std::vector<Vec3>& points,
+                                  int width, int height, double fill) {
+  if (points.empty()) return params;
+  Box bounds{points.front(), points.front()};
+  for (const Vec3& p : points)
+    for (int a = 0; a < 3; ++a) bounds.lo[a] = std::min(bounds.lo[a], p[a]), bounds.hi[a] = std::max(bounds.hi[a], p[a]);
+  CameraParams out = params;
+  const Vec3 center = world_of(volume, (bounds.lo + bounds.hi) * 0.5);
+  CameraParams unit = params;
+  unit.fit_radius_mm = 0;
+  unit.zoom = 1;
+  unit.pan_x = unit.pan_y = 0;
+  const Camera axes(unit, center, 1.0, width, height);
+  const double aspect = double(width) / double(height);
+  const double half_fov = params.fov_deg * std::numbers::pi / 360.0;
+  const double tan_h = std::tan(half_fov), tan_w = tan_h * aspect;
+  // Half a voxel's world diagonal: each point stands for a voxel, not a dot.
+  const double pad = 0.5 * length(volume.spacing_mm());
+  double up = 0, right = 0, depth = 0, distance = 0;
+  for (const Vec3& p : points) {
+    const Vec3 q = world_of(volume, p) - center;
+    const double u = std::fabs(dot(q, axes.up())) + pad, r = std::fabs(dot(q, axes.right())) + pad;
+    const double toward = -dot(q, axes.forward());
+    up = std::max(up, u), right = std::max(right, r), depth = std::max(depth, std::fabs(toward) + pad);
+    distance = std::max({distance, toward + u / (fill * tan_h), toward + r / (fill * tan_w)});
+  }
+  const double radius = params.orthographic ? std::max(up, right / aspect) / fill
+                                            : std::max(distance, 1.5 * depth) * std::sin(half_fov);
+  out.fit_center_mm = center;
+  out.fit_radius_mm = std::max(radius, 1e-6);
+  return out;
 }
 
 CameraParams fit_camera_to_box(const CameraParams& params, const Volume& volume, const Box& b, int width, int height,
@@ -136,6 +191,16 @@ CameraParams fit_camera_to_box(const CameraParams& params, const Volume& volume,
   out.fit_center_mm = center;
   out.fit_radius_mm = std::max(radius, 1e-6);
   return out;
+}
+
+bool too_few_slices_to_shade(const Volume& volume, std::string* why) {
+  const Dims d = volume.dims();
+  const std::int64_t fewest = std::min({d.x, d.y, d.z});
+  if (fewest >= 8) return false;
+  if (why)
+    *why = "only " + std::to_string(fewest) + " voxels along one axis: shading off (central differences across so few "
+           "slices, and the clamped half-voxel border, give meaningless normals)";
+  return true;
 }
 
 CameraParams default_view_for_shape(const Volume& volume, CameraParams params, std::string* why) {
