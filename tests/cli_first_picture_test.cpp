@@ -250,3 +250,32 @@ TEST(CliFirstPicture, EverySharedScanGivesAGoodFirstPicture) {
     expect_good_first_picture(data / rel, label);
   }
 }
+
+// The automatic isovalue on colin27: das-iso shows the whole head, its top included (10 %
+// below the top of the head's bounding box a row is foreground across a third of its width),
+// where 10 % of the maximum showed only the lower face.
+TEST(CliFirstPicture, Colin27DasIsoShowsTheTopOfTheHead) {
+  DASRAY_REQUIRE_SHARED_DATA(data);
+  const fs::path input = data / "mri_head_colin27_ch2/ch2.nii.gz";
+  if (!fs::exists(input)) GTEST_SKIP() << input << " missing";
+  const fs::path out = dasray::test::temp_dir() / "ch2.png";
+  std::string text;
+  ASSERT_EQ(0, run_cli("render " + q(input) + " --mode das-iso --size 128x128 -o " + q(out), &text)) << text;
+  const dasray::Image8 image = dasray::read_png(out);
+  auto lit = [&](int x, int y) { return image.pixels[(std::size_t(y) * image.width + x) * image.channels + 1] >= 10; };
+  int top = -1, bottom = -1, left = image.width, right = -1;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      if (lit(x, y)) {
+        if (top < 0) top = y;
+        bottom = y, left = std::min(left, x), right = std::max(right, x);
+      }
+  ASSERT_GE(top, 0) << text;
+  EXPECT_GE(bottom - top + 1, 0.7 * image.height);
+  const int row = top + (bottom - top) / 10;
+  int run = 0;
+  for (int x = left; x <= right; ++x) run += lit(x, row);
+  std::printf("[first picture] ch2 das-iso: head rows %d..%d, row %d lit over %d of %d columns\n", top, bottom, row, run,
+              right - left + 1);
+  EXPECT_GE(run, (right - left + 1) / 3);
+}

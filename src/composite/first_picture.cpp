@@ -12,22 +12,28 @@ namespace {
 
 constexpr int kBins = 4096;
 
-// Otsu (1979): the bin that maximises the between-class variance.
+// Otsu (1979): the bin that maximises the between-class variance. Where the classes are
+// separated by empty bins, every split in the gap scores the same: take the gap's middle, not
+// its first bin (which sits on the top of the background noise).
 int otsu_bin(const std::vector<double>& hist) {
   double total = 0, sum = 0;
   for (int b = 0; b < kBins; ++b) total += hist[b], sum += b * hist[b];
+  std::vector<double> between(kBins, -1);
   double w0 = 0, sum0 = 0, best = -1;
-  int best_bin = 0;
   for (int b = 0; b < kBins - 1; ++b) {
     w0 += hist[b];
     sum0 += b * hist[b];
     const double w1 = total - w0;
     if (w0 == 0 || w1 == 0) continue;
     const double m0 = sum0 / w0, m1 = (sum - sum0) / w1;
-    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
-    if (between > best) best = between, best_bin = b;
+    between[b] = w0 * w1 * (m0 - m1) * (m0 - m1);
+    best = std::max(best, between[b]);
   }
-  return best_bin;
+  int first = 0;
+  while (first < kBins - 1 && between[first] < best) ++first;
+  int last = first;
+  while (last + 1 < kBins - 1 && between[last + 1] >= best * (1 - 1e-12)) ++last;
+  return (first + last) / 2;
 }
 
 std::string lower(std::string s) {
