@@ -125,6 +125,7 @@ CameraParams fit_camera_to_points(const CameraParams& params, const Volume& volu
     for (int a = 0; a < 3; ++a) bounds.lo[a] = std::min(bounds.lo[a], p[a]), bounds.hi[a] = std::max(bounds.hi[a], p[a]);
   CameraParams out = params;
   const Vec3 center = world_of(volume, (bounds.lo + bounds.hi) * 0.5);
+  // The view's axes do not depend on the sphere: take them from a unit camera.
   CameraParams unit = params;
   unit.fit_radius_mm = 0;
   unit.zoom = 1;
@@ -152,45 +153,12 @@ CameraParams fit_camera_to_points(const CameraParams& params, const Volume& volu
 
 CameraParams fit_camera_to_box(const CameraParams& params, const Volume& volume, const Box& b, int width, int height,
                                double fill) {
-  CameraParams out = params;
-  const Vec3 center = world_of(volume, (b.lo + b.hi) * 0.5);
-  // The view's axes do not depend on the sphere: take them from a unit camera.
-  CameraParams unit = params;
-  unit.fit_radius_mm = 0;
-  unit.zoom = 1;
-  unit.pan_x = unit.pan_y = 0;
-  const Camera axes(unit, center, 1.0, width, height);
-  double right = 0, up = 0, depth = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 p{corner & 1 ? b.hi.x : b.lo.x, corner & 2 ? b.hi.y : b.lo.y, corner & 4 ? b.hi.z : b.lo.z};
-    const Vec3 q = world_of(volume, p) - center;
-    right = std::max(right, std::fabs(dot(q, axes.right())));
-    up = std::max(up, std::fabs(dot(q, axes.up())));
-    depth = std::max(depth, std::fabs(dot(q, axes.forward())));
-  }
-  const double aspect = double(width) / double(height);
-  const double half_fov = params.fov_deg * std::numbers::pi / 360.0;
-  double radius;
-  if (params.orthographic) {
-    radius = std::max(up, right / aspect) / fill;  // the half height is the radius
-  } else {
-    // Eye distance D = radius / sin(half_fov). A corner at `toward` mm nearer the eye than the
-    // centre and `lateral` mm off the axis lands at lateral / (D - toward) of the image plane
-    // (tan units): D must put every corner within `fill` of the half frame.
-    const double tan_h = std::tan(half_fov), tan_w = tan_h * aspect;
-    double distance = 1.5 * depth;  // the eye stays well outside the box
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 p{corner & 1 ? b.hi.x : b.lo.x, corner & 2 ? b.hi.y : b.lo.y, corner & 4 ? b.hi.z : b.lo.z};
-      const Vec3 q = world_of(volume, p) - center;
-      const double toward = -dot(q, axes.forward());
-      distance = std::max(distance, toward + std::fabs(dot(q, axes.up())) / (fill * tan_h));
-      distance = std::max(distance, toward + std::fabs(dot(q, axes.right())) / (fill * tan_w));
-    }
-    radius = distance * std::sin(half_fov);
-  }
-  out.fit_center_mm = center;
-  out.fit_radius_mm = std::max(radius, 1e-6);
-  return out;
+  // The box's eight corners, less the half voxel fit_camera_to_points adds back around each point.
+  std::vector<Vec3> corners;
+  for (int corner = 0; corner < 8; ++corner)
+    corners.push_back({corner & 1 ? b.hi.x - 0.5 : b.lo.x + 0.5, corner & 2 ? b.hi.y - 0.5 : b.lo.y + 0.5,
+                       corner & 4 ? b.hi.z - 0.5 : b.lo.z + 0.5});
+  return fit_camera_to_points(params, volume, corners, width, height, fill);
 }
 
 bool too_few_slices_to_shade(const Volume& volume, std::string* why) {
