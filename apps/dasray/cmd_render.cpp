@@ -12,7 +12,9 @@
 #include "dasray/error.h"
 #include "dasray/first_picture.h"
 #include "dasray/image.h"
+#include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
+#include "dasray/smooth.h"
 #include "dasray/render.h"
 #include "render_settings.h"
 #include "view_presets.h"
@@ -38,6 +40,7 @@ struct RenderOptions {
   bool stats = false, json = false;
   std::string fit = "content";  // --fit: content (what the TF shows) or box (the volume or crop box)
   bool strict = false;          // --strict: an empty image exits 1
+  double smooth_gradients_mm = 0;  // --smooth-gradients SIGMA: shade from a Gaussian-smoothed field
   bool angles_given = false;    // --azimuth, --elevation or --view given: keep the user's view
   RenderParams params;
 };
@@ -148,7 +151,10 @@ int run_render(RenderOptions& o) {
       p.camera.fit_radius_mm = length(half);
     }
   }
-  const RenderResult result = render(volume, tf, p, nullptr, cells.empty() ? nullptr : &cells);
+  GradientTable smooth_table;
+  if (o.smooth_gradients_mm > 0) smooth_table = GradientTable(gaussian_smoothed(volume, o.smooth_gradients_mm));
+  const RenderResult result =
+      render(volume, tf, p, smooth_table.empty() ? nullptr : &smooth_table, cells.empty() ? nullptr : &cells);
   const bool empty = image_is_empty(result.image);
   if (empty)
     std::fprintf(stderr, "dasray: warning: the image is empty: %s%s\n",
@@ -233,6 +239,10 @@ void add_render_command(CLI::App& app, Action& action) {
                   "Framing: content (the box of what the transfer function shows fills ~80 % of the frame; default) "
                   "or box (the volume's, or the crop's, bounding sphere)")
       ->check(CLI::IsMember({"content", "box"}));
+  cmd->add_option("--smooth-gradients", o->smooth_gradients_mm,
+                  "Shade (and step DAS) with gradients of the field smoothed by a Gaussian of SIGMA mm: removes the "
+                  "terraces of thick-slice scans; values stay trilinear")
+      ->check(CLI::Range(0.0, 50.0));
   cmd->add_flag("--strict", o->strict, "Exit 1 when the image is empty (nothing visible was met), after the warning");
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
