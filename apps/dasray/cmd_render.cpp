@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "clinical_choice.h"
 #include "clip_options.h"
 #include "commands.h"
 #include "dasray/error.h"
@@ -25,6 +26,9 @@ struct RenderOptions {
   std::string step_gradient = "nearest";
   std::string distance = "none";
   TransferChoice tf;
+  std::string presets_file;  // --presets-file: a Slicer presets.xml for --preset
+  const CLI::Option* mode_option = nullptr;
+  const CLI::Option* filter_option = nullptr;
   std::string size = "512x512";
   std::string output = "dasray.png";
   std::string float_output;
@@ -88,7 +92,15 @@ int run_render(RenderOptions& o) {
   const Volume volume = o.source.load();
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  const TransferFunction tf = choose_transfer_function(o.tf, volume);
+  // A Slicer-style preset (built-in clinical or --presets-file) brings its shading and blend mode.
+  const std::optional<VolumeProperty> property = o.tf.tf_file.empty() && o.tf.window <= 0
+                                                     ? find_volume_property(o.tf.preset, o.presets_file)
+                                                     : std::nullopt;
+  if (property) {
+    apply_volume_property(*property, o.mode_option->count() > 0, o.filter_option->count() > 0, o.no_shading, &p);
+    o.mode = render_mode_name(p.mode);  // what the report prints
+  }
+  const TransferFunction tf = property ? property->tf : choose_transfer_function(o.tf, volume);
   const RenderResult result = render(volume, tf, p);
 
   write_png(o.output, to_rgb8(result.image));
@@ -109,9 +121,9 @@ void add_render_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
   o->source.add_options(*cmd);
-  cmd->add_option("--mode", o->mode,
+  o->mode_option = cmd->add_option("--mode", o->mode,
                   "fixed (Levoy compositing), mip, iso (first-hit isosurface), das (dynamic adaptive sampling), "
-                  "das-iso (first DAS crossing)")
+                  "das-iso (first DAS crossing), minip / aip (minimum / average intensity, grey with --window/--level)")
       ->check(CLI::IsMember(render_mode_names()));
   cmd->add_option("--d1", o->params.das.d1, "DAS smallest step D1 (voxels)")->check(CLI::Range(0.001, 64.0));
   cmd->add_option("--d2", o->params.das.d2, "DAS largest step D2 (voxels)")->check(CLI::Range(0.001, 64.0));
@@ -135,9 +147,12 @@ void add_render_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 64));
   cmd->add_option("--step-gradient", o->step_gradient, "DAS step gradient: nearest (the paper) or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}));
-  cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
+  o->filter_option = cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
       ->check(CLI::IsMember({"trilinear", "nearest"}));
-  cmd->add_option("--preset", o->tf.preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray)");
+  cmd->add_option("--preset", o->tf.preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray), or a clinical "
+                  "preset with its shading and blend mode (CT-Bone, CT-MIP, MR-Default, X-ray, ...: 'dasray presets')");
+  cmd->add_option("--presets-file", o->presets_file,
+                  "A 3D Slicer presets.xml; --preset then names one of its presets ('dasray presets' lists them)");
   cmd->add_option("--tf", o->tf.tf_file, "Transfer function JSON file");
   cmd->add_option("--window", o->tf.window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
   cmd->add_option("--level", o->tf.level, "Grey window centre (data units)");

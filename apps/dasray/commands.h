@@ -17,5 +17,7 @@ void add_metrics_command(CLI::App& app, Action& action);
 void add_convert_command(CLI::App& app, Action& action);
 void add_serve_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
+void add_slice_command(CLI::App& app, Action& action);
+void add_presets_command(CLI::App& app, Action& action);
 
 }  // namespace dasray::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   dasray::cli::add_convert_command(app, action);
   dasray::cli::add_serve_command(app, action);
   dasray::cli::add_bench_command(app, action);
+  dasray::cli::add_slice_command(app, action);
+  dasray::cli::add_presets_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,7 +11,9 @@ const std::vector<std::pair<std::string, RenderMode>> kModes = {{"fixed", Render
                                                                 {"mip", RenderMode::mip},
                                                                 {"iso", RenderMode::iso},
                                                                 {"das", RenderMode::das},
-                                                                {"das-iso", RenderMode::das_iso}};
+                                                                {"das-iso", RenderMode::das_iso},
+                                                                {"minip", RenderMode::minip},
+                                                                {"aip", RenderMode::aip}};
 
 }  // namespace
 

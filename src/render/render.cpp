@@ -18,6 +18,7 @@
 #include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "march_das.h"
+#include "march_projection.h"
 #include "ray_clip.h"
 
 namespace dasray {
@@ -143,6 +144,12 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           case RenderMode::mip:
             out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
             break;
+          case RenderMode::minip:
+            out = march_minip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
+          case RenderMode::aip:
+            out = march_aip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
           case RenderMode::iso:
             out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
@@ -202,6 +209,10 @@ RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const Re
 }
 
 bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
+// The projections read values only: no shading, no gradients.
+bool is_projection(RenderMode mode) {
+  return mode == RenderMode::mip || mode == RenderMode::minip || mode == RenderMode::aip;
+}
 
 // What a ray looks for decides which cells it may skip; MIP looks at every value.
 bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
@@ -210,7 +221,9 @@ bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
     case RenderMode::iso: *rule = {false, true, isovalue}; return true;
     case RenderMode::das: *rule = {true, true, isovalue}; return true;
     case RenderMode::das_iso: *rule = {false, true, isovalue}; return true;
-    case RenderMode::mip: return false;
+    case RenderMode::mip:
+    case RenderMode::minip:
+    case RenderMode::aip: return false;
   }
   return false;
 }
@@ -244,7 +257,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
   GradientTable built;
-  const bool shade_from_table = params.shading.enabled && params.shade_from_table && params.mode != RenderMode::mip;
+  const bool shade_from_table = params.shading.enabled && params.shade_from_table && !is_projection(params.mode);
   if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
     built = GradientTable(*source);
     gradients = &built;

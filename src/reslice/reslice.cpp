@@ -1,0 +1,182 @@
+// reslice(): samples a plane (or a slab of parallel planes) of a volume on a square pixel grid.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dasray/error.h"
+#include "dasray/reslice.h"
+
+namespace dasray {
+namespace {
+
+constexpr int kMaxSide = 16384;
+// Grid bounds and "on a voxel centre" are decided with this tolerance (in pixels or voxels):
+// positions computed in double carry rounding noise, and a plane along the voxel axes must
+// land exactly on voxel centres to return the stored values.
+constexpr double kSnap = 1e-4;
+
+double snap(double x) {
+  const double r = std::nearbyint(x);
+  return std::fabs(x - r) < kSnap ? r : x;
+}
+
+// Spacing along each index axis and how far that axis leans out of the plane (|cos| to n).
+struct AxisFit {
+  double spacing[3];
+  double lean[3];
+};
+
+AxisFit fit_axes(const Volume& volume, Vec3 n) {
+  AxisFit f{};
+  for (int a = 0; a < 3; ++a) {
+    f.spacing[a] = volume.spacing_mm()[a];
+    f.lean[a] = std::fabs(dot(volume.direction().column(a), n));
+  }
+  return f;
+}
+
+// The two axes leaning least out of the plane set the default pixel; the one leaning most,
+// the slab's step along the normal.
+double default_pixel_mm(const AxisFit& f) {
+  int most = 0;
+  for (int a = 1; a < 3; ++a)
+    if (f.lean[a] > f.lean[most]) most = a;
+  double px = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (a != most) px = std::min(px, f.spacing[a]);
+  return px;
+}
+
+double slab_step_mm(const AxisFit& f) {
+  int most = 0;
+  for (int a = 1; a < 3; ++a)
+    if (f.lean[a] > f.lean[most]) most = a;
+  return f.spacing[most];
+}
+
+struct Accumulator {
+  SlabMode mode;
+  double best = NAN, sum = 0;
+  int count = 0;
+  void add(float v) {
+    if (count == 0) best = v;
+    else if (mode == SlabMode::mip) best = std::max(best, double(v));
+    else if (mode == SlabMode::minip) best = std::min(best, double(v));
+    sum += v;
+    ++count;
+  }
+  float result() const {
+    if (count == 0) return NAN;
+    return static_cast<float>(mode == SlabMode::mean ? sum / count : best);
+  }
+};
+
+template <class T>
+void sample_rows(const Volume& volume, const ResliceParams& params, const std::vector<double>& offsets, Vec3 n,
+                 SliceImage* out) {
+  const GridView<T> grid(volume);
+  const Mat3 index_from_world = volume.direction().transposed();
+  const Vec3 s = volume.spacing_mm(), origin = volume.origin_mm();
+  const Dims d = volume.dims();
+  const Vec3 hi{d.x - 0.5 + kSnap, d.y - 0.5 + kSnap, d.z - 0.5 + kSnap};
+  tbb::parallel_for(tbb::blocked_range<int>(0, out->height), [&](const tbb::blocked_range<int>& rows) {
+    for (int r = rows.begin(); r != rows.end(); ++r) {
+      for (int c = 0; c < out->width; ++c) {
+        const Vec3 w = out->origin_mm + out->right * (c * out->pixel_mm) + out->down * (r * out->pixel_mm);
+        Accumulator acc{params.slab_mode};
+        for (double off : offsets) {
+          Vec3 ijk = div(index_from_world * (w + n * off - origin), s);
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            ijk[a] = snap(ijk[a]);
+            inside = inside && ijk[a] >= -0.5 - kSnap && ijk[a] <= hi[a];
+          }
+          if (!inside) continue;
+          const Vec3f p{float(ijk.x), float(ijk.y), float(ijk.z)};
+          acc.add(params.filter == Filter::nearest ? sample_nearest(grid, p) : sample_trilinear(grid, p));
+        }
+        out->values[std::size_t(r) * out->width + c] = acc.result();
+      }
+    }
+  });
+}
+
+}  // namespace
+
+SliceImage reslice(const Volume& volume, const SlicePlane& plane, const ResliceParams& params) {
+  if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot reslice an empty volume");
+  const Vec3 right = normalize(plane.right), down = normalize(plane.down);
+  const Vec3 n = normalize(cross(right, down));
+  if (!(length(n) > 0.5) || std::fabs(dot(right, down)) > 1e-6)
+    throw Error(ErrorKind::argument, "slice plane: right and down must be orthogonal, non-zero vectors");
+  const AxisFit fit = fit_axes(volume, n);
+  const double px = params.pixel_mm > 0 ? params.pixel_mm : default_pixel_mm(fit);
+  if (!(px > 0) || !std::isfinite(px) || params.pixel_mm < 0)
+    throw Error(ErrorKind::argument, "slice pixel size " + std::to_string(params.pixel_mm) + " mm: expected > 0");
+  if (!(params.slab_mm >= 0) || !std::isfinite(params.slab_mm))
+    throw Error(ErrorKind::argument, "slab thickness " + std::to_string(params.slab_mm) + " mm: expected >= 0");
+
+  // The volume's box corners, projected onto the image axes, bound the grid; the grid is
+  // anchored to voxel (0,0,0) so that aligned planes hit voxel centres.
+  const Dims d = volume.dims();
+  auto world = [&](Vec3 ijk) { return volume.origin_mm() + volume.direction() * mul(ijk, volume.spacing_mm()); };
+  const Vec3 anchor = world({0, 0, 0}) - plane.point;
+  const double au = dot(anchor, right), av = dot(anchor, down);
+  double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY, nmin = INFINITY, nmax = -INFINITY;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 ijk{corner & 1 ? d.x - 0.5 : -0.5, corner & 2 ? d.y - 0.5 : -0.5, corner & 4 ? d.z - 0.5 : -0.5};
+    const Vec3 q = world(ijk) - plane.point;
+    umin = std::min(umin, dot(q, right)), umax = std::max(umax, dot(q, right));
+    vmin = std::min(vmin, dot(q, down)), vmax = std::max(vmax, dot(q, down));
+    nmin = std::min(nmin, dot(q, n)), nmax = std::max(nmax, dot(q, n));
+  }
+  const double half = params.slab_mm / 2;
+  if (nmin > half + 1e-6 || nmax < -half - 1e-6)
+    throw Error(ErrorKind::argument, "slice plane misses the volume (it lies " +
+                                         std::to_string(nmin > 0 ? nmin : -nmax) + " mm outside the box)");
+  const double c0 = std::ceil((umin - au) / px - kSnap), c1 = std::floor((umax - au) / px + kSnap);
+  const double r0 = std::ceil((vmin - av) / px - kSnap), r1 = std::floor((vmax - av) / px + kSnap);
+  if (c1 < c0 || r1 < r0 || c1 - c0 + 1 > kMaxSide || r1 - r0 + 1 > kMaxSide)
+    throw Error(ErrorKind::argument, "slice of " + std::to_string(c1 - c0 + 1) + "x" + std::to_string(r1 - r0 + 1) +
+                                         " pixels at " + std::to_string(px) + " mm: expected 1.." +
+                                         std::to_string(kMaxSide) + " per side");
+
+  std::vector<double> offsets{0.0};
+  if (params.slab_mm > 0) {
+    const double step = slab_step_mm(fit);
+    const int m = static_cast<int>(std::floor(half / step + kSnap));
+    offsets.clear();
+    for (int i = -m; i <= m; ++i) offsets.push_back(i * step);
+  }
+
+  SliceImage out;
+  out.width = static_cast<int>(c1 - c0 + 1);
+  out.height = static_cast<int>(r1 - r0 + 1);
+  out.pixel_mm = px;
+  out.right = right;
+  out.down = down;
+  out.origin_mm = plane.point + right * (au + c0 * px) + down * (av + r0 * px);
+  out.slab_planes = static_cast<int>(offsets.size());
+  out.values.assign(std::size_t(out.width) * out.height, NAN);
+  visit_scalar(volume.type(), [&](auto tag) { sample_rows<decltype(tag)>(volume, params, offsets, n, &out); });
+  return out;
+}
+
+Image8 window_level(const SliceImage& slice, double window, double level) {
+  if (!(window > 0) || !std::isfinite(window) || !std::isfinite(level))
+    throw Error(ErrorKind::argument, "window " + std::to_string(window) + ": expected a positive width");
+  Image8 img{slice.width, slice.height, 1, std::vector<std::uint8_t>(slice.values.size(), 0)};
+  const double lo = level - window / 2;
+  for (std::size_t i = 0; i < slice.values.size(); ++i) {
+    const double v = slice.values[i];
+    if (std::isnan(v)) continue;
+    const double g = std::clamp((v - lo) / window, 0.0, 1.0);
+    img.pixels[i] = static_cast<std::uint8_t>(std::lround(g * 255.0));
+  }
+  return img;
+}
+
+}  // namespace dasray
