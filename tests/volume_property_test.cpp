@@ -46,9 +46,11 @@ TEST(SlicerPresets, ReadsEveryAttribute) {
   EXPECT_EQ(p.mode, RenderMode::fixed);
   ASSERT_TRUE(p.effective_range);
   EXPECT_EQ(*p.effective_range, (std::pair<double, double>{0, 100}));
-  ASSERT_EQ(p.gradient_opacity.size(), 2u);
-  EXPECT_EQ(p.gradient_opacity[1], (std::pair<double, double>{255, 0.5}));
-  EXPECT_FALSE(p.gradient_opacity_is_one());
+  ASSERT_EQ(p.tf.gradient_opacity().size(), 2u);
+  EXPECT_EQ(p.tf.gradient_opacity()[1].magnitude, 255);
+  EXPECT_EQ(p.tf.gradient_opacity()[1].opacity, 0.5f);
+  EXPECT_TRUE(p.tf.has_gradient_opacity());
+  EXPECT_FLOAT_EQ(p.tf.gradient_factor(127.5), 0.75f);
   // Colour and opacity merged on the union of their nodes (0, 100, 200), exactly.
   ASSERT_EQ(p.tf.points().size(), 3u);
   const Rgba mid = p.tf.evaluate(100);

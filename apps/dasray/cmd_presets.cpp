@@ -29,7 +29,7 @@ nlohmann::json property_json(const VolumeProperty& p) {
                       {"interpolation", filter_name(p.interpolation)},
                       {"value_range", {p.tf.value_lo(), p.tf.value_hi()}},
                       {"points", p.tf.points().size()},
-                      {"gradient_opacity_is_one", p.gradient_opacity_is_one()}};
+                      {"gradient_opacity", !p.tf.gradient_opacity().empty() && p.tf.has_gradient_opacity()}};
   if (p.effective_range) j["effective_range"] = {p.effective_range->first, p.effective_range->second};
   return j;
 }
@@ -39,7 +39,7 @@ void print_file(const char* title, const PresetFile& file) {
   for (const VolumeProperty& p : file.presets)
     std::printf("  %-28s %-6s %-8s %s  values %g..%g%s\n", p.name.c_str(), render_mode_name(p.mode).c_str(),
                 p.shading.enabled ? "shaded" : "flat", filter_name(p.interpolation).c_str(), p.tf.value_lo(),
-                p.tf.value_hi(), p.gradient_opacity_is_one() ? "" : "  gradient opacity");
+                p.tf.value_hi(), p.tf.has_gradient_opacity() ? "  gradient opacity" : "");
   for (const auto& [name, why] : file.rejected) std::printf("  %-28s refused: %s\n", name.c_str(), why.c_str());
   for (const std::string& w : file.warnings) std::printf("  repaired: %s\n", w.c_str());
 }

@@ -22,6 +22,14 @@ struct TfPoint {
   Rgba color;  // r, g, b in [0,1]; a = opacity per voxel in [0,1]
 };
 
+// A node of the gradient-magnitude opacity: at |gradient| = magnitude (data units per mm),
+// each sample's opacity is multiplied by `opacity` (piecewise linear between nodes, constant
+// beyond the ends), as Slicer's and VTK's gradientOpacity is.
+struct GradientOpacityPoint {
+  double magnitude;
+  float opacity;
+};
+
 class TransferFunction {
  public:
   TransferFunction() = default;
@@ -38,9 +46,18 @@ class TransferFunction {
   // The smallest value whose opacity is > 0 (the natural isovalue for first-hit modes).
   double first_opaque_value() const;
 
+  // Gradient-magnitude opacity; empty (the default) means a factor of 1 everywhere. Throws
+  // argument when magnitudes are unsorted, negative or NaN, or an opacity is outside [0, 1].
+  void set_gradient_opacity(std::vector<GradientOpacityPoint> points);
+  const std::vector<GradientOpacityPoint>& gradient_opacity() const { return gradient_opacity_; }
+  // True when some node is below 1 (a constant 1, Slicer's usual "4 0 1 255 1", changes nothing).
+  bool has_gradient_opacity() const;
+  float gradient_factor(double magnitude) const;
+
  private:
   std::vector<TfPoint> points_;
   std::string name_;
+  std::vector<GradientOpacityPoint> gradient_opacity_;
 };
 
 // Names: ct-bone, ct-soft (skin and soft tissue), ct-angio, ct-lung (HU), and gray

@@ -20,15 +20,12 @@ struct VolumeProperty {
   // Colour and scalar opacity merged on the union of their nodes (both piecewise linear, so
   // the merge is exact). Opacity is per voxel of the smallest spacing, as Slicer's default
   // scalar opacity unit distance (the volume's smallest spacing) has it.
+  // Its gradientOpacity is the TF's gradient_opacity() (magnitude in value per mm).
   TransferFunction tf;
-  // (gradient magnitude in value per mm, opacity factor) nodes; empty or all 1: no effect.
-  std::vector<std::pair<double, double>> gradient_opacity;
   Shading shading;
   Filter interpolation = Filter::trilinear;
   RenderMode mode = RenderMode::fixed;  // the blend mode: a MIP preset renders as MIP
   std::optional<std::pair<double, double>> effective_range;  // Slicer's "0 -1" = unset
-  // True when the gradient opacity is constant 1 (30 of Slicer's 31 presets).
-  bool gradient_opacity_is_one() const;
 };
 
 // A presets file: the presets it holds, the ones refused (name, one-line reason naming the

@@ -122,8 +122,12 @@ VolumeProperty read_property(const AttributeReader& r) {
                        unit(r, "colorTransfer", lerp_nodes(color, 4, 3, x)),
                        unit(r, "scalarOpacity", lerp_nodes(opacity, 2, 1, x))}});
   p.tf = TransferFunction(std::move(points), p.name);
-  for (std::size_t i = 0; i < gradient.size(); i += 2)
-    p.gradient_opacity.emplace_back(gradient[i], unit(r, "gradientOpacity", gradient[i + 1]));
+  std::vector<GradientOpacityPoint> g;
+  for (std::size_t i = 0; i < gradient.size(); i += 2) {
+    if (gradient[i] < 0) r.fail("gradientOpacity", "magnitude " + std::to_string(gradient[i]) + " is negative");
+    g.push_back({gradient[i], unit(r, "gradientOpacity", gradient[i + 1])});
+  }
+  p.tf.set_gradient_opacity(std::move(g));
   if (auto shade = r.scalar("shade")) p.shading.enabled = *shade != 0;
   if (auto v = r.scalar("ambient")) p.shading.ambient = unit(r, "ambient", *v);
   if (auto v = r.scalar("diffuse")) p.shading.diffuse = unit(r, "diffuse", *v);
@@ -153,16 +157,16 @@ VolumeProperty read_property(const AttributeReader& r) {
         hi = q.value;
         break;
       }
-    if (hi > lo) p.tf = TransferFunction({{lo, {0, 0, 0, 0}}, {hi, {1, 1, 1, top}}}, p.name);
+    if (hi > lo) {
+      std::vector<GradientOpacityPoint> g = p.tf.gradient_opacity();
+      p.tf = TransferFunction({{lo, {0, 0, 0, 0}}, {hi, {1, 1, 1, top}}}, p.name);
+      p.tf.set_gradient_opacity(std::move(g));
+    }
   }
   return p;
 }
 
 }  // namespace
-
-bool VolumeProperty::gradient_opacity_is_one() const {
-  return std::all_of(gradient_opacity.begin(), gradient_opacity.end(), [](const auto& n) { return n.second == 1.0; });
-}
 
 PresetFile parse_slicer_presets(std::string_view xml, const std::string& source) {
   tinyxml2::XMLDocument doc;

@@ -93,8 +93,24 @@ TransferFunction load_transfer_function(const std::filesystem::path& path) {
                        p["opacity"].get<float>()}});
   }
   const std::string name = doc.value("name", path.stem().string());
+  // Optional "gradient_opacity": [{"magnitude": |grad| per mm, "opacity": factor}, ...].
+  std::vector<GradientOpacityPoint> gradient;
+  if (doc.contains("gradient_opacity")) {
+    const auto& g = doc["gradient_opacity"];
+    if (!g.is_array()) throw Error(ErrorKind::format, path.string() + ": 'gradient_opacity' must be an array");
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const auto& q = g[i];
+      if (!q.is_object() || !q.contains("magnitude") || !q["magnitude"].is_number() || !q.contains("opacity") ||
+          !q["opacity"].is_number())
+        throw Error(ErrorKind::format, path.string() + ": gradient_opacity point " + std::to_string(i) +
+                                           ": expected {\"magnitude\": m, \"opacity\": a}");
+      gradient.push_back({q["magnitude"].get<double>(), q["opacity"].get<float>()});
+    }
+  }
   try {
-    return TransferFunction(std::move(points), name);
+    TransferFunction tf(std::move(points), name);
+    tf.set_gradient_opacity(std::move(gradient));
+    return tf;
   } catch (const Error& e) {
     throw Error(ErrorKind::format, path.string() + ": " + e.what());
   }

@@ -55,6 +55,8 @@ struct RayContext {
   bool distance_weighted = false;
   float inv_diagonal_mm = 0;
   float mip_lo = 0, mip_scale = 1;  // intensity = (v - lo) * scale
+  // The TF whose gradient-magnitude opacity applies (march_gradient_opacity.h); nullptr: none.
+  const TransferFunction* gradient_opacity = nullptr;
   // gradient_world = world_from_index_gradient * gradient_index (direction / spacing).
   Mat3 world_from_index_gradient;
 };

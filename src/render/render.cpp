@@ -18,6 +18,7 @@
 #include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "march_das.h"
+#include "march_gradient_opacity.h"
 #include "march_projection.h"
 #include "ray_clip.h"
 
@@ -85,6 +86,11 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.inv_diagonal_mm = static_cast<float>(1.0 / (2.0 * world_radius(geometry)));
   ctx.mip_lo = static_cast<float>(tf.value_lo());
   ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
+  if (tf.has_gradient_opacity()) {
+    if (p.mode == RenderMode::das || p.mode == RenderMode::das_iso)
+      throw Error(ErrorKind::unsupported, "gradient opacity: rendered in fixed mode only so far (not das)");
+    ctx.gradient_opacity = &tf;
+  }
   // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
   // then rotate by the direction cosines.
   const Vec3 s = geometry.spacing_mm();
@@ -139,7 +145,9 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
         PixelOut out;
         switch (p.mode) {
           case RenderMode::fixed:
-            out = march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
+            out = ctx.gradient_opacity
+                      ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
+                      : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
           case RenderMode::mip:
             out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
