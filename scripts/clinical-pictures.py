@@ -9,6 +9,7 @@ import argparse
 import pathlib
 import subprocess
 import sys
+import tempfile
 
 from PIL import Image, ImageDraw
 
@@ -58,8 +59,14 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "docs" / "images" / "clinical"))
     ap.add_argument("--cli", default=str(ROOT / "build" / "release" / "dasray"))
     a = ap.parse_args()
-    data, out = pathlib.Path(a.data), pathlib.Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
+    data, sheets = pathlib.Path(a.data), pathlib.Path(a.out)
+    sheets.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tiles:  # single pictures; only the sheets are kept
+        make_sheets(a.cli, data, pathlib.Path(tiles), sheets)
+    print("wrote", sheets)
+
+
+def make_sheets(cli, data, out, sheets):
     ct = str(data / CT)
 
     # Slices of the head CT, brain window (W80 L40) and bone window (W2000 L500).
@@ -68,36 +75,41 @@ def main():
                                ("axial", ["--slab", "10", "--slab-mode", "mip"], "axial 10 mm slab MIP")]:
         for window, level in [(80, 40), (2000, 500)]:
             png = out / f"slice_{name.replace(' ', '_')}_w{window}.png"
-            run(a.cli, ["slice", ct, "--plane", plane, "--window", str(window), "--level", str(level), "-o", str(png)] + extra)
+            run(cli, ["slice", ct, "--plane", plane, "--window", str(window), "--level", str(level), "-o", str(png)] + extra)
             slices.append(labelled(png, f"{name} W{window} L{level}"))
-    sheet(slices, 2, out / "slices.png")
+    # Orientation on a real chest CT: the liver (patient's right) must be on the image left.
+    chest = str(data / "ct_chest_lidc2/LIDC2.mha")
+    for extra, name in [([], "chest coronal"), (["--slab", "20", "--slab-mode", "mean"], "chest coronal 20 mm mean")]:
+        png = out / f"slice_{name.replace(' ', '_')}.png"
+        run(cli, ["slice", chest, "--plane", "coronal", "-o", str(png)] + extra)
+        slices.append(labelled(png, name))
+    sheet(slices, 2, sheets / "slices.png")
 
-    # Projections: MIP, MinIP and AIP of the head CT, anterior view.
+    # Projections: MIP and AIP of the head CT, anterior view (a MinIP of the whole head is black: air).
     proj = []
-    for mode, window, level in [("mip", 2000, 1000), ("minip", 1200, -400), ("aip", 1000, -500)]:
+    for mode, window, level in [("mip", 2000, 1000), ("aip", 1000, -500)]:
         png = out / f"projection_{mode}.png"
-        run(a.cli, ["render", ct, "--mode", mode, "--window", str(window), "--level", str(level), "--size", "384x384",
+        run(cli, ["render", ct, "--mode", mode, "--window", str(window), "--level", str(level), "--size", "384x384",
                     "--ortho", "-o", str(png)])
         proj.append(labelled(png, f"{mode} W{window} L{level}"))
     # MinIP of the middle 60 voxels only (a slab-like crop): the air spaces stand out.
     png = out / "projection_minip_cropped.png"
-    run(a.cli, ["render", ct, "--mode", "minip", "--window", "1200", "--level", "-400", "--size", "384x384", "--ortho",
+    run(cli, ["render", ct, "--mode", "minip", "--window", "1200", "--level", "-400", "--size", "384x384", "--ortho",
                 "--crop", "0,255,60,200,0,107", "-o", str(png)])
     proj.append(labelled(png, "minip, cropped to y 60..200"))
-    sheet(proj, 4, out / "projections.png")
+    sheet(proj, 3, sheets / "projections.png")
 
     # Every built-in clinical preset.
-    listing = run(a.cli, ["presets"])
+    listing = run(cli, ["presets"])
     names = [line.split()[0] for line in listing.splitlines() if line.startswith("  ") and not line.startswith("   ")]
     names = [n for n in names if n[0].isupper()]
     tiles = []
     for name in names:
         png = out / f"preset_{name}.png"
-        run(a.cli, ["render", str(data / scan_for(name)), "--preset", name, "--size", "320x320", "-o", str(png)])
+        run(cli, ["render", str(data / scan_for(name)), "--preset", name, "--size", "320x320", "-o", str(png)])
         tiles.append(labelled(png, name + " / " + scan_for(name).split("/")[0]))
-    sheet(tiles, 5, out / "presets.png")
-    print("wrote", out)
-
+    sheet(tiles, 5, sheets / "presets.png")
+    
 
 if __name__ == "__main__":
     main()
