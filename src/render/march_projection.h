@@ -9,58 +9,64 @@
 
 namespace dasray {
 
-// Grey of a projected value, as march_mip writes it (premultiplied: alpha = grey).
-inline PixelOut projection_pixel(const RayContext& ctx, float v) {
-  float intensity = (v - ctx.mip_lo) * ctx.mip_scale;
-  intensity = intensity < 0 ? 0 : (intensity > 1 ? 1 : intensity);
-  PixelOut out;
-  out.color = {intensity, intensity, intensity, intensity};
-  return out;
-}
-
-// MinIP: the smallest reconstructed value along the ray (airways, lung emphysema in slabs).
-template <class Field>
-PixelOut march_minip(const Field& field, const RayContext& ctx, const IndexRay& ray, float t0, float t1,
-                     float offset, RayCounters* counters) {
+// One projection: visits the ray's fixed-step samples, hands each value and its segment
+// length to `reduce.add`, and writes the grey of `reduce.result()` (premultiplied, alpha =
+// grey, as march_mip writes it).
+template <class Field, class Reduce>
+PixelOut march_projection(const Field& field, const RayContext& ctx, const IndexRay& ray, float t0, float t1,
+                          float offset, Reduce reduce, RayCounters* counters) {
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
-  float v_min = INFINITY;
-  const std::uint64_t c0 = stage_ticks();
-  for (std::int64_t k = 0; k < n; ++k) {
-    const float seg_start = t0 + static_cast<float>(k) * dt;
-    const float v = field.value(ray.at(seg_start + offset * min_of(dt, t1 - seg_start)));
-    v_min = v < v_min ? v : v_min;
-  }
-  const std::uint64_t c1 = stage_ticks();
-  counters->samples += n;
-  const PixelOut out = n > 0 ? projection_pixel(ctx, v_min) : PixelOut{};
-  counters->sampling_ticks += c1 - c0;
-  counters->drawing_ticks += stage_ticks() - c1;
-  return out;
-}
-
-// AIP: the mean value over the ray's length inside the box, each sample weighted by the
-// length of its segment (the last one may be short), i.e. the midpoint rule for
-// (1 / (t1 - t0)) * integral of v dt; exact for a field linear over each segment.
-template <class Field>
-PixelOut march_aip(const Field& field, const RayContext& ctx, const IndexRay& ray, float t0, float t1,
-                   float offset, RayCounters* counters) {
-  const float dt = ctx.step_mm;
-  const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
-  double sum = 0, length = 0;  // double: thousands of samples of values in the thousands
   const std::uint64_t c0 = stage_ticks();
   for (std::int64_t k = 0; k < n; ++k) {
     const float seg_start = t0 + static_cast<float>(k) * dt;
     const float seg = min_of(dt, t1 - seg_start);
-    sum += double(field.value(ray.at(seg_start + offset * seg))) * seg;
-    length += seg;
+    reduce.add(field.value(ray.at(seg_start + offset * seg)), seg);
   }
   const std::uint64_t c1 = stage_ticks();
   counters->samples += n;
-  const PixelOut out = n > 0 && length > 0 ? projection_pixel(ctx, static_cast<float>(sum / length)) : PixelOut{};
+  PixelOut out;
+  if (n > 0 && reduce.valid()) {
+    float intensity = (reduce.result() - ctx.mip_lo) * ctx.mip_scale;
+    intensity = intensity < 0 ? 0 : (intensity > 1 ? 1 : intensity);
+    out.color = {intensity, intensity, intensity, intensity};
+  }
   counters->sampling_ticks += c1 - c0;
   counters->drawing_ticks += stage_ticks() - c1;
   return out;
+}
+
+// MinIP: the smallest reconstructed value along the ray (airways, emphysema, in slabs).
+struct MinimumValue {
+  float v = INFINITY;
+  void add(float x, float) { v = x < v ? x : v; }
+  bool valid() const { return true; }
+  float result() const { return v; }
+};
+
+// AIP: the mean over the ray's length inside the box, each sample weighted by its segment's
+// length (the last may be short): the midpoint rule for (1 / (t1 - t0)) * integral of v dt,
+// exact for a field linear over each segment. Double sums: thousands of values in thousands.
+struct MeanValue {
+  double sum = 0, length = 0;
+  void add(float x, float seg) {
+    sum += double(x) * seg;
+    length += seg;
+  }
+  bool valid() const { return length > 0; }
+  float result() const { return static_cast<float>(sum / length); }
+};
+
+template <class Field>
+PixelOut march_minip(const Field& field, const RayContext& ctx, const IndexRay& ray, float t0, float t1, float offset,
+                     RayCounters* counters) {
+  return march_projection(field, ctx, ray, t0, t1, offset, MinimumValue{}, counters);
+}
+
+template <class Field>
+PixelOut march_aip(const Field& field, const RayContext& ctx, const IndexRay& ray, float t0, float t1, float offset,
+                   RayCounters* counters) {
+  return march_projection(field, ctx, ray, t0, t1, offset, MeanValue{}, counters);
 }
 
 }  // namespace dasray
