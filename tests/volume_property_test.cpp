@@ -108,6 +108,36 @@ TEST(SlicerPresets, RepairsWhatSlicerRepairsAndRefusesTheRestByName) {
   EXPECT_THROW(parse_slicer_presets("<MRML", "x"), Error);
 }
 
+TEST(SlicerPresets, ReadsSlicersJsonVolumePropertyFiles) {
+  const std::string text = R"({"@schema": "https://raw.githubusercontent.com/Slicer/Slicer/main/Modules/Loadable/VolumeRendering/Resources/Schema/volume-property-schema-v1.0.0.json#",
+    "volumeProperties": [
+      {"effectiveRange": [0, 100], "interpolationType": "nearest",
+       "components": [{"shade": true, "lighting": {"ambient": 0.3, "diffuse": 0.6, "specular": 0.4, "specularPower": 20},
+         "scalarOpacity": {"points": [{"x": 0, "y": 0, "midpoint": 0.5, "sharpness": 0}, {"x": 100, "y": 0.5, "midpoint": 0.5, "sharpness": 0}]},
+         "gradientOpacity": {"points": [{"x": 0, "y": 1, "midpoint": 0.5, "sharpness": 0}, {"x": 255, "y": 0.5, "midpoint": 0.5, "sharpness": 0}]},
+         "rgbTransferFunction": {"points": [{"x": 0, "color": [1, 0, 0], "midpoint": 0.5, "sharpness": 0},
+                                            {"x": 200, "color": [0, 0, 1], "midpoint": 0.5, "sharpness": 0.5}]}}]},
+      {"name": "Broken", "components": [{"scalarOpacity": {"points": [{"x": 0, "y": 2, "midpoint": 0.5, "sharpness": 0}]},
+                                         "rgbTransferFunction": {"points": [{"x": 0, "color": [1, 1, 1], "midpoint": 0.5, "sharpness": 0}]}}]}
+    ]})";
+  const PresetFile f = parse_slicer_volume_property_json(text, "vp.json", "vp");
+  const VolumeProperty& p = find_preset(f, "vp#0", "vp.json");
+  EXPECT_TRUE(p.shading.enabled);
+  EXPECT_FLOAT_EQ(p.shading.specular, 0.4f);
+  EXPECT_FLOAT_EQ(p.shading.shininess, 20.0f);
+  EXPECT_EQ(p.interpolation, Filter::nearest);
+  ASSERT_TRUE(p.effective_range);
+  EXPECT_FLOAT_EQ(p.tf.evaluate(100).r, 0.5f);
+  EXPECT_FLOAT_EQ(p.tf.evaluate(100).a, 0.5f);
+  EXPECT_FLOAT_EQ(p.tf.gradient_factor(255), 0.5f);
+  ASSERT_EQ(f.warnings.size(), 1u);  // the sharpness 0.5, read as linear
+  const std::string* why = find_reason(f, "Broken");
+  ASSERT_NE(why, nullptr);
+  EXPECT_NE(why->find("preset 'Broken' attribute scalarOpacity: 2.000000 is outside [0, 1]"), std::string::npos) << *why;
+  EXPECT_THROW(parse_slicer_volume_property_json("{\"volumeProperties\": []}", "x.json", "x"), Error);
+  EXPECT_THROW(parse_slicer_volume_property_json("[", "x.json", "x"), Error);
+}
+
 // Values from the TF's top at the centre to its bottom at the edge: every value occurs.
 Volume radial_ramp(double lo, double hi) {
   Volume v({32, 32, 32}, ScalarType::float32, {1, 1, 1}, {0, 0, 0});

@@ -73,7 +73,7 @@ int run_presets(const PresetsOptions& o) {
 void add_presets_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<PresetsOptions>();
   CLI::App* cmd = app.add_subcommand("presets", "List the presets --preset accepts, or those of a Slicer presets.xml");
-  cmd->add_option("--presets-file", o->presets_file, "A 3D Slicer presets.xml to list instead of the built-in set");
+  cmd->add_option("--presets-file", o->presets_file, "A 3D Slicer presets.xml or JSON volume-property file to list instead of the built-in set");
   cmd->add_flag("--json", o->json, "Print them as JSON");
   cmd->callback([o, &action] { action = [o] { return run_presets(*o); }; });
 }

@@ -152,7 +152,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--preset", o->tf.preset, "ct-bone, ct-soft, ct-angio, ct-lung, gray (default: ct-bone for HU data, else gray), or a clinical "
                   "preset with its shading and blend mode (CT-Bone, CT-MIP, MR-Default, X-ray, ...: 'dasray presets')");
   cmd->add_option("--presets-file", o->presets_file,
-                  "A 3D Slicer presets.xml; --preset then names one of its presets ('dasray presets' lists them)");
+                  "A 3D Slicer presets.xml or JSON volume-property file; --preset then names one of its presets ('dasray presets --presets-file FILE' lists them)");
   cmd->add_option("--tf", o->tf.tf_file, "Transfer function JSON file");
   cmd->add_option("--window", o->tf.window, "Grey window width (data units); with --level")->check(CLI::PositiveNumber);
   cmd->add_option("--level", o->tf.level, "Grey window centre (data units)");

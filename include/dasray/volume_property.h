@@ -47,7 +47,14 @@ struct PresetFile {
 // "...MIP" renders as MIP (Slicer's file carries no blend mode). Throws format only when the
 // text is not XML or has no VolumeProperty element; `source` names it in messages.
 PresetFile parse_slicer_presets(std::string_view xml, const std::string& source);
-// Reads and parses a file; throws io when it cannot be read.
+// Slicer's JSON volume-property file ({"@schema": ..., "volumeProperties": [{...}]}): the
+// first component's scalarOpacity, rgbTransferFunction, gradientOpacity (unless
+// disableGradientOpacity), shade, lighting, interpolationType and effectiveRange, with the same
+// repairs and refusals; midpoint/sharpness other than linear are read as linear (a warning).
+// A property without a "name" is called `name` (with "#i" when the file holds several).
+PresetFile parse_slicer_volume_property_json(std::string_view text, const std::string& source, const std::string& name);
+// Reads and parses a file: JSON when it ends in .json (named after the file's stem), else
+// presets.xml. Throws io when it cannot be read.
 PresetFile read_slicer_presets(const std::filesystem::path& path);
 
 // dasray's built-in clinical set: Slicer's CT and MR presets (parsed from the copy of

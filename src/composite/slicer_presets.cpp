@@ -10,6 +10,7 @@
 
 #include "dasray/error.h"
 #include "dasray/volume_property.h"
+#include "volume_property_build.h"
 
 namespace dasray {
 namespace {
@@ -71,32 +72,12 @@ struct AttributeReader {
     if (n == 0 && required) fail(attribute, "has no nodes");
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) v[i] = number(attribute, t[i + 1]);
-    double previous = -std::numeric_limits<double>::max();
-    bool repaired = false;
-    for (std::size_t i = 0; i < n; i += node_size) {
-      double x = std::max(v[i], previous);
-      if (x == previous) x = std::nextafter(x, INFINITY);
-      repaired = repaired || x != v[i];
-      v[i] = previous = x;
-    }
-    if (repaired)
+    if (raise_repeated_x(&v, node_size))
       warnings->push_back("preset '" + preset + "' attribute " + attribute +
                           ": repeated or decreasing values raised just above the previous one (as Slicer does)");
     return v;
   }
 };
-
-// Piecewise-linear lookup over (x, y...) nodes of `stride` numbers; constant beyond the ends.
-double lerp_nodes(const std::vector<double>& nodes, int stride, int component, double x) {
-  const std::size_t count = nodes.size() / stride;
-  if (x <= nodes[0]) return nodes[component];
-  if (x >= nodes[(count - 1) * stride]) return nodes[(count - 1) * stride + component];
-  std::size_t i = 1;
-  while (nodes[i * stride] < x) ++i;
-  const double x0 = nodes[(i - 1) * stride], x1 = nodes[i * stride];
-  const double w = (x - x0) / (x1 - x0);
-  return nodes[(i - 1) * stride + component] + (nodes[i * stride + component] - nodes[(i - 1) * stride + component]) * w;
-}
 
 float unit(const AttributeReader& r, const char* attribute, double v) {
   if (!(v >= 0 && v <= 1)) r.fail(attribute, std::to_string(v) + " is outside [0, 1]");
@@ -109,25 +90,8 @@ VolumeProperty read_property(const AttributeReader& r) {
   const std::vector<double> opacity = r.nodes("scalarOpacity", 2, true);
   const std::vector<double> color = r.nodes("colorTransfer", 4, true);
   const std::vector<double> gradient = r.nodes("gradientOpacity", 2, false);
-  // Merge colour and opacity on the union of their x nodes.
-  std::vector<double> xs;
-  for (std::size_t i = 0; i < opacity.size(); i += 2) xs.push_back(opacity[i]);
-  for (std::size_t i = 0; i < color.size(); i += 4) xs.push_back(color[i]);
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-  std::vector<TfPoint> points;
-  for (double x : xs)
-    points.push_back({x,
-                      {unit(r, "colorTransfer", lerp_nodes(color, 4, 1, x)), unit(r, "colorTransfer", lerp_nodes(color, 4, 2, x)),
-                       unit(r, "colorTransfer", lerp_nodes(color, 4, 3, x)),
-                       unit(r, "scalarOpacity", lerp_nodes(opacity, 2, 1, x))}});
-  p.tf = TransferFunction(std::move(points), p.name);
-  std::vector<GradientOpacityPoint> g;
-  for (std::size_t i = 0; i < gradient.size(); i += 2) {
-    if (gradient[i] < 0) r.fail("gradientOpacity", "magnitude " + std::to_string(gradient[i]) + " is negative");
-    g.push_back({gradient[i], unit(r, "gradientOpacity", gradient[i + 1])});
-  }
-  p.tf.set_gradient_opacity(std::move(g));
+  set_transfer_functions(&p, {opacity, color, gradient},
+                         [&](const char* attribute, const std::string& why) { r.fail(attribute, why); });
   if (auto shade = r.scalar("shade")) p.shading.enabled = *shade != 0;
   if (auto v = r.scalar("ambient")) p.shading.ambient = unit(r, "ambient", *v);
   if (auto v = r.scalar("diffuse")) p.shading.diffuse = unit(r, "diffuse", *v);
@@ -143,26 +107,7 @@ VolumeProperty read_property(const AttributeReader& r) {
     const double lo = r.number("effectiveRange", range[0]), hi = r.number("effectiveRange", range[1]);
     if (hi >= lo) p.effective_range = std::pair{lo, hi};  // "0 -1" (max < min) means unset
   }
-  if (p.name.ends_with("MIP")) {
-    // MIP windows the largest value linearly over the TF's range: make that range the
-    // opacity ramp, from the last transparent node to the first at full opacity.
-    p.mode = RenderMode::mip;
-    const auto& pts = p.tf.points();
-    float top = 0;
-    for (const TfPoint& q : pts) top = std::max(top, q.color.a);
-    const double lo = p.tf.first_opaque_value();
-    double hi = pts.back().value;
-    for (const TfPoint& q : pts)
-      if (q.value > lo && q.color.a >= top) {
-        hi = q.value;
-        break;
-      }
-    if (hi > lo) {
-      std::vector<GradientOpacityPoint> g = p.tf.gradient_opacity();
-      p.tf = TransferFunction({{lo, {0, 0, 0, 0}}, {hi, {1, 1, 1, top}}}, p.name);
-      p.tf.set_gradient_opacity(std::move(g));
-    }
-  }
+  set_blend_mode(&p);
   return p;
 }
 
@@ -194,6 +139,7 @@ PresetFile read_slicer_presets(const std::filesystem::path& path) {
   if (!in) throw Error(ErrorKind::io, path.string() + ": cannot open for reading");
   std::ostringstream text;
   text << in.rdbuf();
+  if (path.extension() == ".json") return parse_slicer_volume_property_json(text.str(), path.string(), path.stem().string());
   return parse_slicer_presets(text.str(), path.string());
 }
 
