@@ -18,6 +18,8 @@
 #include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "march_das.h"
+#include "march_gradient_opacity.h"
+#include "march_projection.h"
 #include "ray_clip.h"
 
 namespace dasray {
@@ -84,6 +86,11 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.inv_diagonal_mm = static_cast<float>(1.0 / (2.0 * world_radius(geometry)));
   ctx.mip_lo = static_cast<float>(tf.value_lo());
   ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
+  if (tf.has_gradient_opacity()) {
+    if (p.mode == RenderMode::das || p.mode == RenderMode::das_iso)
+      throw Error(ErrorKind::unsupported, "gradient opacity: rendered in fixed mode only so far (not das)");
+    ctx.gradient_opacity = &tf;
+  }
   // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
   // then rotate by the direction cosines.
   const Vec3 s = geometry.spacing_mm();
@@ -138,10 +145,18 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
         PixelOut out;
         switch (p.mode) {
           case RenderMode::fixed:
-            out = march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
+            out = ctx.gradient_opacity
+                      ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
+                      : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
           case RenderMode::mip:
             out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
+          case RenderMode::minip:
+            out = march_minip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
+          case RenderMode::aip:
+            out = march_aip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
             break;
           case RenderMode::iso:
             out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
@@ -202,6 +217,10 @@ RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const Re
 }
 
 bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
+// The projections read values only: no shading, no gradients.
+bool is_projection(RenderMode mode) {
+  return mode == RenderMode::mip || mode == RenderMode::minip || mode == RenderMode::aip;
+}
 
 // What a ray looks for decides which cells it may skip; MIP looks at every value.
 bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
@@ -210,7 +229,9 @@ bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
     case RenderMode::iso: *rule = {false, true, isovalue}; return true;
     case RenderMode::das: *rule = {true, true, isovalue}; return true;
     case RenderMode::das_iso: *rule = {false, true, isovalue}; return true;
-    case RenderMode::mip: return false;
+    case RenderMode::mip:
+    case RenderMode::minip:
+    case RenderMode::aip: return false;
   }
   return false;
 }
@@ -244,7 +265,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
   GradientTable built;
-  const bool shade_from_table = params.shading.enabled && params.shade_from_table && params.mode != RenderMode::mip;
+  const bool shade_from_table = params.shading.enabled && params.shade_from_table && !is_projection(params.mode);
   if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
     built = GradientTable(*source);
     gradients = &built;
