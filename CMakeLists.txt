@@ -104,6 +104,20 @@ target_include_directories(dasray_cli PRIVATE ${DASRAY_GENERATED_INCLUDE_DIR})
 set_target_properties(dasray_cli PROPERTIES OUTPUT_NAME dasray)
 target_link_libraries(dasray_cli PRIVATE dasray dasray_serve CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
 
+# dasray-mpi (issue 20): `render` over MPI, one brick per rank, built only when MPI is found;
+# the plain dasray binary never links MPI.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  file(GLOB dasray_mpi_sources CONFIGURE_DEPENDS apps/dasray-mpi/*.cpp)
+  add_executable(dasray_mpi ${dasray_mpi_sources} apps/dasray/cmd_render.cpp apps/dasray/render_settings.cpp
+    apps/dasray/volume_source.cpp apps/dasray/view_presets.cpp)
+  target_include_directories(dasray_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray)
+  set_target_properties(dasray_mpi PROPERTIES OUTPUT_NAME dasray-mpi)
+  target_link_libraries(dasray_mpi PRIVATE dasray MPI::MPI_CXX CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
+else()
+  message(STATUS "MPI not found: dasray-mpi is not built")
+endif()
+
 if(DASRAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -43,3 +43,23 @@ target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_s
   ${PROJECT_SOURCE_DIR}/apps/dasray/render_settings.cpp)
 target_include_directories(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray ${DASRAY_GENERATED_INCLUDE_DIR})
 target_compile_definitions(bench_spec_test PRIVATE DASRAY_BENCH_SPECS="${PROJECT_SOURCE_DIR}/bench/specs")
+
+# dasray-mpi end to end (tests/mpi): mpirun with 1..8 ranks, oversubscribed on small machines,
+# one at a time; Open MPI refuses root without OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM), which the test sets
+# on its mpirun command lines (CI runs as root).
+if(TARGET dasray_mpi)
+  add_executable(mpi_render_test mpi/mpi_render_test.cpp test_support.cpp)
+  target_link_libraries(mpi_render_test PRIVATE dasray GTest::gtest_main nlohmann_json::nlohmann_json dasray_warnings)
+  target_include_directories(mpi_render_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set(dasray_mpiexec_preflags ${MPIEXEC_PREFLAGS} --oversubscribe)
+  string(REPLACE ";" " " dasray_mpiexec_preflags "${dasray_mpiexec_preflags}")
+  target_compile_definitions(mpi_render_test PRIVATE
+    DASRAY_SHARED_DATA="${DASRAY_SHARED_DATA}"
+    DASRAY_CLI="$<TARGET_FILE:dasray_cli>"
+    DASRAY_MPI_CLI="$<TARGET_FILE:dasray_mpi>"
+    DASRAY_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    DASRAY_MPIEXEC_NUMPROC_FLAG="${MPIEXEC_NUMPROC_FLAG}"
+    DASRAY_MPIEXEC_PREFLAGS="${dasray_mpiexec_preflags}")
+  add_dependencies(mpi_render_test dasray_cli dasray_mpi)
+  gtest_discover_tests(mpi_render_test DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+endif()

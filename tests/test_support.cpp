@@ -34,7 +34,11 @@ std::filesystem::path temp_dir() {
 }
 
 int run_cli(const std::string& args, std::string* output) {
-  const std::string command = std::string("'") + DASRAY_CLI + "' " + args + " 2>&1";
+  return run_command(std::string("'") + DASRAY_CLI + "' " + args, output);
+}
+
+int run_command(const std::string& shell_command, std::string* output) {
+  const std::string command = shell_command + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return -1;
   std::string text;

@@ -12,6 +12,8 @@ std::filesystem::path temp_dir();
 // Runs the dasray CLI with `args` (shell-quoted by the caller); returns the exit code and
 // fills `output` with stdout+stderr.
 int run_cli(const std::string& args, std::string* output = nullptr);
+// Runs a shell command line the same way (stdout+stderr into `output`).
+int run_command(const std::string& shell_command, std::string* output = nullptr);
 
 }  // namespace dasray::test
 

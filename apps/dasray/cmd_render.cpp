@@ -11,6 +11,7 @@
 #include "dasray/error.h"
 #include "dasray/image.h"
 #include "dasray/render.h"
+#include "render_job.h"
 #include "render_settings.h"
 #include "view_presets.h"
 #include "volume_source.h"
@@ -65,7 +66,7 @@ nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOpti
   return j;
 }
 
-int run_render(RenderOptions& o) {
+int run_render(RenderOptions& o, const RenderRunner& runner) {
   const auto [width, height] = parse_size(o.size);
   RenderParams& p = o.params;
   p.width = width;
@@ -83,6 +84,7 @@ int run_render(RenderOptions& o) {
   if (!o.view.empty()) apply_view(o.view, p.camera);
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
+  if (runner) return runner(RenderJob{o.source, o.tf, p, o.mode, o.output, o.float_output, o.json});
 
   const auto load_start = std::chrono::steady_clock::now();
   const Volume volume = o.source.load();
@@ -105,7 +107,9 @@ int run_render(RenderOptions& o) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app, Action& action) {
+void add_render_command(CLI::App& app, Action& action) { add_render_command(app, action, RenderRunner{}); }
+
+void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
   o->source.add_options(*cmd);
@@ -166,7 +170,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
-  cmd->callback([o, &action] { action = [o] { return run_render(*o); }; });
+  cmd->callback([o, &action, runner] { action = [o, runner] { return run_render(*o, runner); }; });
 }
 
 }  // namespace dasray::cli

@@ -79,19 +79,20 @@ Volume VolumeSource::load_as_stored(MedicalInfo* info) const {
     for (const std::string& warning : medical.warnings) std::fprintf(stderr, "dasray: warning: %s\n", warning.c_str());
     return volume;
   }
-  std::optional<RawLayout> layout;
-  if (!raw_dims.empty() || !raw_type.empty()) {
-    if (raw_dims.size() != 3 || raw_type.empty())
-      throw Error(ErrorKind::argument, "a raw input needs both --dims X,Y,Z and --type");
-    RawLayout l;
-    l.dims = {raw_dims[0], raw_dims[1], raw_dims[2]};
-    l.type = parse_scalar_type(raw_type);
-    if (!raw_spacing.empty()) l.spacing_mm = {raw_spacing[0], raw_spacing[1], raw_spacing[2]};
-    l.endian = raw_endian == "big" ? Endian::big : Endian::little;
-    l.header_bytes = raw_header_bytes;
-    layout = l;
-  }
-  return read_volume(input, layout);
+  return read_volume(input, raw_layout());
+}
+
+std::optional<RawLayout> VolumeSource::raw_layout() const {
+  if (raw_dims.empty() && raw_type.empty()) return std::nullopt;
+  if (raw_dims.size() != 3 || raw_type.empty())
+    throw Error(ErrorKind::argument, "a raw input needs both --dims X,Y,Z and --type");
+  RawLayout l;
+  l.dims = {raw_dims[0], raw_dims[1], raw_dims[2]};
+  l.type = parse_scalar_type(raw_type);
+  if (!raw_spacing.empty()) l.spacing_mm = {raw_spacing[0], raw_spacing[1], raw_spacing[2]};
+  l.endian = raw_endian == "big" ? Endian::big : Endian::little;
+  l.header_bytes = raw_header_bytes;
+  return l;
 }
 
 }  // namespace dasray::cli

@@ -37,6 +37,9 @@ struct VolumeSource {
   // With --resample, the loaded volume is then resampled trilinearly over the same box.
   Volume load(MedicalInfo* info = nullptr) const;
   Volume load_as_stored(MedicalInfo* info) const;
+  // The raw layout --dims/--type/--spacing/--endian/--header-bytes give, if any; throws
+  // argument when it is incomplete.
+  std::optional<RawLayout> raw_layout() const;
   std::string describe() const { return input.empty() ? "phantom " + phantom : input; }
 };
 

@@ -2,6 +2,7 @@
 // Built-in volumes: a CT-like head phantom, the analytic Marschner–Lobb signal, test shapes.
 #include <string_view>
 
+#include "dasray/brick.h"
 #include "dasray/volume.h"
 
 namespace dasray {
@@ -31,7 +32,15 @@ Volume make_ramp(Dims dims, double a, Vec3 gradient_per_voxel);
 // Every voxel equals `value`.
 Volume make_constant(Dims dims, double value);
 
+// The voxels `box` of make_shepp_logan(n), computed without the rest (a rank of dasray-mpi
+// synthesises its brick only); the same values and world positions. Throws argument on a box
+// outside the grid.
+Volume make_shepp_logan_box(int n, const VoxelBox& box);
+
 // Names accepted by make_phantom: "shepp-logan", "marschner-lobb", "sphere".
 Volume make_phantom(std::string_view name, int n);
+// The voxels `box` of make_phantom(name, n): shepp-logan builds the box alone, the others
+// (analytic test signals) build the whole grid and copy the box out.
+Volume make_phantom_box(std::string_view name, int n, const VoxelBox& box);
 
 }  // namespace dasray

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "dasray/brick.h"
 #include "dasray/camera.h"
 #include "dasray/distance_function.h"
 #include "dasray/fuzzy.h"
@@ -91,6 +92,11 @@ struct RenderParams {
   // result comes back early with stats.cancelled set (its image is partly drawn: do not show
   // it). An interactive caller sets it when a newer request makes this render stale.
   const std::atomic<bool>* cancel = nullptr;
+  // Sort-last rendering (dasray-mpi): the volume is one brick of a larger one; rays are cut to
+  // the brick's owned box on the global sample lattice and the result is its partial image
+  // (brick.h says what is exact). Renders it on the scalar path, without empty-space skipping
+  // in the fixed, mip and iso modes.
+  std::optional<BrickRegion> brick;
 };
 
 // Time per stage, in milliseconds of wall time. sampling and drawing are summed over the

@@ -154,7 +154,7 @@ void read_compression(const std::filesystem::path& path, const MetaHeader& heade
 
 }  // namespace
 
-Volume read_metaimage(const std::filesystem::path& path) {
+io::Described io::describe_metaimage(const std::filesystem::path& path) {
   std::ifstream in = io::open_binary(path, "the MetaImage file");
   const MetaHeader header = read_header(path, in);
   in.close();
@@ -179,7 +179,12 @@ Volume read_metaimage(const std::filesystem::path& path) {
       fail(ErrorKind::format, path,
            "'HeaderSize' is " + std::to_string(payload.byte_skip) + ", expected -1 (data at the end) or 0 or more");
   }
-  return io::load_payload(payload, grid);
+  return {payload, grid};
+}
+
+Volume read_metaimage(const std::filesystem::path& path) {
+  const io::Described d = io::describe_metaimage(path);
+  return io::load_payload(d.payload, d.grid);
 }
 
 }  // namespace dasray

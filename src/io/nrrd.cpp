@@ -210,7 +210,7 @@ std::int64_t read_skip(const std::filesystem::path& path, const NrrdHeader& head
 
 }  // namespace
 
-Volume read_nrrd(const std::filesystem::path& path) {
+io::Described io::describe_nrrd(const std::filesystem::path& path) {
   std::ifstream in = io::open_binary(path, "the NRRD file");
   const NrrdHeader header = read_header(path, in);
   in.close();
@@ -232,7 +232,12 @@ Volume read_nrrd(const std::filesystem::path& path) {
   payload.line_skip = read_skip(path, header, "line skip", 0);
   payload.byte_skip = read_skip(path, header, "byte skip", -1);
   payload.byte_skip_decompressed = true;  // teem skips decompressed bytes in gzip data
-  return io::load_payload(payload, grid);
+  return {payload, grid};
+}
+
+Volume read_nrrd(const std::filesystem::path& path) {
+  const io::Described d = io::describe_nrrd(path);
+  return io::load_payload(d.payload, d.grid);
 }
 
 }  // namespace dasray

@@ -45,4 +45,13 @@ std::ifstream open_binary(const std::filesystem::path& path, const std::string& 
 // corrupt data and NaN voxels, memory for sizes this machine cannot hold; all name the file.
 Volume load_payload(const Payload& payload, const GridInfo& grid);
 
+// A header's payload and grid, read without loading the voxels (read_nrrd and
+// read_metaimage are load_payload of these; read_volume_box reads parts of them).
+struct Described {
+  Payload payload;
+  GridInfo grid;
+};
+Described describe_nrrd(const std::filesystem::path& path);
+Described describe_metaimage(const std::filesystem::path& path);
+
 }  // namespace dasray::io

@@ -14,4 +14,9 @@ Volume make_phantom(std::string_view name, int n) {
               "unknown phantom '" + std::string(name) + "', expected shepp-logan, marschner-lobb or sphere");
 }
 
+Volume make_phantom_box(std::string_view name, int n, const VoxelBox& box) {
+  if (name == "shepp-logan") return make_shepp_logan_box(n, box);
+  return copy_box(make_phantom(name, n), box);
+}
+
 }  // namespace dasray

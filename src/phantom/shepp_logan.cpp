@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "dasray/phantom.h"
 
@@ -161,6 +162,33 @@ Volume make_shepp_logan(int n) {
                       voxels + volume.index(0, j, k));
       }
     }
+  });
+  volume.update_range();
+  return volume;
+}
+
+Volume make_shepp_logan_box(int n, const VoxelBox& box) {
+  if (n < 2 || n > kMaxSheppLoganSize)
+    throw Error(ErrorKind::argument, "shepp-logan size " + std::to_string(n) + ": expected 2 to " +
+                                         std::to_string(kMaxSheppLoganSize) + " voxels per side");
+  for (int a = 0; a < 3; ++a)
+    if (box.lo[a] < 0 || box.hi[a] > n || box.lo[a] >= box.hi[a])
+      throw Error(ErrorKind::argument, "shepp-logan box: expected a non-empty box inside the " + std::to_string(n) + "^3 grid");
+  const std::int64_t size = n;
+  const double half_extent_mm = 0.5 * static_cast<double>(size - 1);
+  Volume volume({box.extent(0), box.extent(1), box.extent(2)}, ScalarType::int16, {1, 1, 1},
+                {double(box.lo[0]) - half_extent_mm, double(box.lo[1]) - half_extent_mm, double(box.lo[2]) - half_extent_mm});
+  std::array<Ellipsoid, kKakSlaney.size()> ellipsoids;
+  std::transform(kKakSlaney.begin(), kKakSlaney.end(), ellipsoids.begin(), make_ellipsoid);
+  // Whole rows are rasterised (the interval solve is per row) and the box's part kept.
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(box.lo[2], box.hi[2]), [&](const tbb::blocked_range<std::int64_t>& ks) {
+    std::vector<std::int16_t> row(static_cast<std::size_t>(size));
+    for (std::int64_t k = ks.begin(); k < ks.end(); ++k)
+      for (std::int64_t j = box.lo[1]; j < box.hi[1]; ++j) {
+        rasterise_row(ellipsoids, -grid_coord(j, size), grid_coord(k, size), size, row.data());
+        std::copy(row.begin() + box.lo[0], row.begin() + box.hi[0],
+                  volume.data<std::int16_t>() + volume.index(0, j - box.lo[1], k - box.lo[2]));
+      }
   });
   volume.update_range();
   return volume;

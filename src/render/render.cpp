@@ -17,6 +17,7 @@
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
 #include "march.h"
+#include "brick_march.h"
 #include "march_das.h"
 #include "ray_clip.h"
 
@@ -93,11 +94,45 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   return ctx;
 }
 
+// Where the rays come from and what box they meet: the volume's own camera fit and box, or for
+// a brick (RenderParams::brick) the whole volume's camera and either the whole box (the
+// global-lattice modes) or the brick's owned box in its own index space (DAS).
+struct RayFrame {
+  Camera camera;
+  Box box;
+  Vec3 origin_mm;  // world position of the index space's voxel (0, 0, 0)
+  // DAS bricks: the whole volume's box in the brick's index space. A ray entering the brick
+  // through an inner face starts its chain on the face (no jitter), so no piece is lost there.
+  std::optional<Box> whole_box;
+};
+
+RayFrame volume_frame(const Volume& v, const RenderParams& p) {
+  return {Camera::fit(p.camera, v, p.width, p.height), index_box(v), v.origin_mm(), std::nullopt};
+}
+
+RayFrame brick_frame(const Volume& v, const RenderParams& p) {
+  const BrickRegion& b = *p.brick;
+  const Dims g = b.global_dims;
+  const GridPlacement grid{g, b.global_origin_mm, v.spacing_mm(), v.direction()};
+  RayFrame f{fitted_camera(p.camera, grid, p.width, p.height), {{-0.5, -0.5, -0.5}, {g.x - 0.5, g.y - 0.5, g.z - 0.5}},
+             b.global_origin_mm, std::nullopt};
+  if (p.mode == RenderMode::das || p.mode == RenderMode::das_iso) {
+    const Vec3 shift{double(b.stored.lo[0]), double(b.stored.lo[1]), double(b.stored.lo[2])};
+    for (int a = 0; a < 3; ++a) {
+      f.box.lo[a] = std::max(f.box.lo[a], double(b.owned.lo[a]) - 0.5) - shift[a];
+      f.box.hi[a] = std::min(f.box.hi[a], double(b.owned.hi[a]) - 0.5) - shift[a];
+    }
+    f.origin_mm = b.global_origin_mm + v.direction() * mul(shift, v.spacing_mm());
+    f.whole_box = Box{{-0.5 - shift.x, -0.5 - shift.y, -0.5 - shift.z}, {g.x - 0.5 - shift.x, g.y - 0.5 - shift.y, g.z - 0.5 - shift.z}};
+  }
+  return f;
+}
+
 // World ray -> index-space ray; t keeps measuring world mm.
-IndexRay to_index(const Ray& ray, const Volume& geometry) {
+IndexRay to_index(const Ray& ray, const Volume& geometry, const RayFrame& frame) {
   const Mat3 index_from_world = geometry.direction().transposed();
   const Vec3 s = geometry.spacing_mm();
-  const Vec3 o = div(index_from_world * (ray.origin - geometry.origin_mm()), s);
+  const Vec3 o = div(index_from_world * (ray.origin - frame.origin_mm), s);
   const Vec3 d = div(index_from_world * ray.direction, s);
   return {{float(o.x), float(o.y), float(o.z)}, {float(d.x), float(d.y), float(d.z)}};
 }
@@ -105,8 +140,9 @@ IndexRay to_index(const Ray& ray, const Volume& geometry) {
 template <class Field>
 RenderResult cast_all(const Field& field, const Volume& geometry, const RayContext& ctx, const RenderParams& p,
                       const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
-  const Camera camera = Camera::fit(p.camera, geometry, p.width, p.height);
-  const Box box = index_box(geometry);
+  const RayFrame frame = p.brick ? brick_frame(geometry, p) : volume_frame(geometry, p);
+  const Camera& camera = frame.camera;
+  const Box& box = frame.box;
   RenderResult result;
   result.image = {p.width, p.height, 4, std::vector<float>(std::size_t(p.width) * p.height * 4, 0.0f)};
   result.depth_mm.assign(std::size_t(p.width) * p.height, INFINITY);
@@ -126,17 +162,23 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
       for (int px = x0; px < std::min(x0 + kTile, p.width); ++px) {
         const std::uint64_t setup = stage_ticks();
         const Ray world_ray = camera.ray(px, py);
-        const IndexRay ray = to_index(world_ray, geometry);
+        const IndexRay ray = to_index(world_ray, geometry, frame);
         double t_enter, t_exit;
         const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
         const bool hit = intersect_box(index_ray, box, &t_enter, &t_exit);
         counters.sampling_ticks += stage_ticks() - setup;
         if (!hit || !clip.narrow(ray, world_ray, &t_enter, &t_exit)) continue;
         ++counters.rays;
-        const float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
+        float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
+        double whole_enter, whole_exit;
+        if (frame.whole_box && intersect_box(index_ray, *frame.whole_box, &whole_enter, &whole_exit) &&
+            t_enter > whole_enter + 1e-4)
+          offset = 0.0f;
         const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
         PixelOut out;
-        switch (p.mode) {
+        if constexpr (requires { field.owned_interval(ray, &t_enter, &t_exit); }) {
+          out = march_brick(field, ctx, ray, view, float(t_enter), float(t_exit), offset, p.mode, &counters);
+        } else switch (p.mode) {
           case RenderMode::fixed:
             out = march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
@@ -198,6 +240,8 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
 template <class T, Filter F>
 RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
                            const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
+  if (p.brick && !(p.mode == RenderMode::das || p.mode == RenderMode::das_iso))
+    return cast_all(BrickField<T, F>(volume, *p.brick, gradients), volume, ctx, p, nullptr, start, preprocess_ms);
   return cast_all(VoxelField<T, F>(volume), volume, ctx, p, gradients, start, preprocess_ms);
 }
 
@@ -213,6 +257,34 @@ bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
     case RenderMode::mip: return false;
   }
   return false;
+}
+
+// A brick's volume must hold exactly its stored box, which must hold the owned box, and the
+// preprocessing that needs the whole volume (fuzzy enhancement) cannot run on a brick.
+void check_brick(const Volume& volume, const RenderParams& p) {
+  const BrickRegion& b = *p.brick;
+  const Dims d = volume.dims();
+  const std::int64_t g[3] = {b.global_dims.x, b.global_dims.y, b.global_dims.z};
+  bool ok = d.x == b.stored.extent(0) && d.y == b.stored.extent(1) && d.z == b.stored.extent(2);
+  for (int a = 0; a < 3; ++a)
+    ok = ok && b.stored.lo[a] >= 0 && b.stored.hi[a] <= g[a] && b.stored.lo[a] <= b.owned.lo[a] &&
+         b.owned.lo[a] <= b.owned.hi[a] && b.owned.hi[a] <= b.stored.hi[a];
+  if (!ok) throw Error(ErrorKind::argument, "brick: the volume's dims, the stored box and the owned box do not nest");
+  if (p.enhance) throw Error(ErrorKind::unsupported, "brick: fuzzy enhancement needs the whole volume");
+}
+
+float brick_inverse_diagonal(const Volume& v, const BrickRegion& b) {
+  const Dims g = b.global_dims;
+  return static_cast<float>(1.0 / length(mul(Vec3{double(g.x), double(g.y), double(g.z)}, v.spacing_mm())));
+}
+
+RenderParams shift_crop(const RenderParams& p) {
+  RenderParams q = p;
+  if (q.crop) {
+    const auto& s = p.brick->stored.lo;
+    q.crop = CropBox{p.crop->x0 - s[0], p.crop->x1 - s[0], p.crop->y0 - s[1], p.crop->y1 - s[1], p.crop->z0 - s[2], p.crop->z1 - s[2]};
+  }
+  return q;
 }
 
 CellSkipper make_skipper(const MacrocellGrid& grid, const CellOccupancy& occupancy, const Volume& volume) {
@@ -241,8 +313,11 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     gradients = nullptr;
     cells = nullptr;
   }
-  const TfTable table = TfTable::build(tf, source->value_min(), source->value_max());
+  if (params.brick) check_brick(volume, params);
+  const TfTable table = params.brick ? TfTable::build(tf, params.brick->value_min, params.brick->value_max)
+                                     : TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
+  if (params.brick) ctx.inv_diagonal_mm = brick_inverse_diagonal(*source, *params.brick);
   GradientTable built;
   const bool shade_from_table = params.shading.enabled && params.shade_from_table && params.mode != RenderMode::mip;
   if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
@@ -250,10 +325,17 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     gradients = &built;
   }
   if (shade_from_table) ctx.shading_table = gradients;
+  // A global-lattice brick render has no skipping (the brick's cells are in its own index
+  // space) and its field shades from the table itself, in the brick's index space.
+  const bool lattice_brick = params.brick && !is_das(params.mode);
+  if (lattice_brick) {
+    gradients = ctx.shading_table;
+    ctx.shading_table = nullptr;
+  }
   MacrocellGrid built_cells;
   CellOccupancy occupancy;
   SkipRule rule;
-  if (params.empty_space_skipping && skip_rule_for(params.mode, ctx.isovalue, &rule)) {
+  if (params.empty_space_skipping && !lattice_brick && skip_rule_for(params.mode, ctx.isovalue, &rule)) {
     if (cells != nullptr && !(cells->voxel_dims() == source->dims()))
       throw Error(ErrorKind::argument, "macrocell grid was built for a volume of other dims");
     if (cells == nullptr) {
@@ -264,11 +346,14 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     ctx.skipper = make_skipper(*cells, occupancy, *source);
   }
   const double preprocess_ms = ms_since(start);
+  // DAS bricks march in the brick's own index space: the crop box moves with it.
+  const RenderParams shifted = params.brick && is_das(params.mode) ? shift_crop(params) : RenderParams{};
+  const RenderParams& run = params.brick && is_das(params.mode) ? shifted : params;
   return visit_scalar(source->type(), [&](auto tag) {
     using T = decltype(tag);
     return params.filter == Filter::nearest
-               ? render_voxels<T, Filter::nearest>(*source, ctx, params, gradients, start, preprocess_ms)
-               : render_voxels<T, Filter::trilinear>(*source, ctx, params, gradients, start, preprocess_ms);
+               ? render_voxels<T, Filter::nearest>(*source, ctx, run, gradients, start, preprocess_ms)
+               : render_voxels<T, Filter::trilinear>(*source, ctx, run, gradients, start, preprocess_ms);
   });
 }
 
