@@ -65,12 +65,12 @@ int run_distributed_render(const cli::RenderJob& job, const MpiOptions& options)
   } catch (const std::exception& e) {
     error = e.what();
   }
+  const double load_ms = ms_since(load_start);  // this rank's own, before waiting for the others
   if (any_failed(error)) return 1;
   // The whole volume's value range, from the bricks (together they hold every voxel).
   const bool has_brick = !tree.leaves[std::size_t(w.rank)].empty();
   double range[2] = {has_brick ? -brick.value_min() : -INFINITY, has_brick ? brick.value_max() : -INFINITY};
   MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  const double load_ms = ms_since(load_start);
 
   const auto render_start = Clock::now();
   RenderParams p = job.params;
@@ -88,8 +88,8 @@ int run_distributed_render(const cli::RenderJob& job, const MpiOptions& options)
   } catch (const std::exception& e) {
     error = e.what();
   }
-  if (any_failed(error)) return 1;
   const double render_ms = ms_since(render_start);
+  if (any_failed(error)) return 1;
 
   const Camera camera = fitted_camera(p.camera, grid.grid, p.width, p.height);
   const std::vector<int> order = visibility_order(tree, camera, p.camera.orthographic, grid.grid);
@@ -126,7 +126,7 @@ int run_distributed_render(const cli::RenderJob& job, const MpiOptions& options)
                        {"peak_rss_bytes", std::uint64_t(f[5])},
                        {"samples", std::int64_t(f[6])},
                        {"rays", std::int64_t(f[7])},
-                       {"brick", {{"lo", {f[8], f[9], f[10]}}, {"hi", {f[11], f[12], f[13]}}}}});
+                       {"brick", {{"lo", {std::int64_t(f[8]), std::int64_t(f[9]), std::int64_t(f[10])}}, {"hi", {std::int64_t(f[11]), std::int64_t(f[12]), std::int64_t(f[13])}}}}});
     }
     const Dims d = grid.grid.dims;
     const nlohmann::json report = {{"mode", job.mode},

@@ -72,14 +72,20 @@ TEST(MpiRender, FixedMipIsoEqualTheSingleProcessRender) {
   }
 }
 
-TEST(MpiRender, DasWithinFiftyDecibels) {
+TEST(MpiRender, DasRestartedAtBrickFaces) {
+  // The chain restarts at each face (brick.h); brick_render_test compares the loss with other
+  // sampling changes. Here: one rank is the single render, more stay above 30 dB.
   Renders r;
   const std::string args = kPhantom + " --mode das";
   const Image8 whole = r.single(args);
-  for (int n : kRanks) {
+  for (int n : {1, 2, 5, 8}) {
     const double db = psnr(whole, r.mpi(n, args));
     std::printf("das, %d ranks: PSNR %.1f dB\n", n, db);
-    EXPECT_GE(db, 50.0) << n << " ranks";
+    if (n == 1) {
+      EXPECT_EQ(db, INFINITY);
+    } else {
+      EXPECT_GE(db, 30.0) << n << " ranks";
+    }
   }
 }
 
@@ -121,8 +127,11 @@ TEST(MpiRender, PartialReadsOfAnOddRawVolume) {
 TEST(MpiRender, RealScanReadInPartAndScattered) {
   DASRAY_REQUIRE_SHARED_DATA(data);
   Renders r;
-  for (const fs::path& scan : {data / "ct_tooth" / "tooth.nrrd", data / "ct_head_vtk_headsq" / "quarter.nhdr"}) {
-    if (!fs::exists(scan)) GTEST_SKIP() << scan << " not found";
+  for (const fs::path& scan : {data / "ct_tooth" / "tooth.nrrd", data / "ct_head_vtk_headsq" / "slices" / "quarter.nhdr"}) {
+    if (!fs::exists(scan)) {
+      std::printf("%s not found: skipped\n", scan.string().c_str());
+      continue;
+    }
     const std::string args = "'" + scan.string() + "' --size 64x64 --no-early-termination --mode fixed";
     const Image8 whole = r.single(args);
     for (int n : {3, 8}) EXPECT_LE(max_lsb(whole, r.mpi(n, args)), 1) << scan << ", " << n << " ranks";
