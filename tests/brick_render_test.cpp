@@ -49,6 +49,13 @@ TEST(BrickRender, FixedMipIsoMatchTheSingleProcessRender) {
         const RenderResult parts =
             test::render_in_bricks(c.volume, tf, p, tree, brick_apron(p.step_voxels, mode == RenderMode::iso));
         const int lsb = test::max_lsb_difference(whole.image, parts.image);
+        if (mode == RenderMode::fixed) {
+          // Skipping with the bricks' own cells leaves out only transparent samples.
+          RenderParams skipping = p;
+          skipping.empty_space_skipping = true;
+          EXPECT_LE(test::max_lsb_difference(whole.image, test::render_in_bricks(c.volume, tf, skipping, tree, 2).image), 1)
+              << c.name << " fixed with skipping, " << n << " bricks";
+        }
         if (mode == RenderMode::iso) {
           EXPECT_EQ(lsb, 0) << c.name << " iso, " << n << " bricks";
           EXPECT_EQ(whole.depth_mm, parts.depth_mm) << c.name << " iso depth, " << n << " bricks";

@@ -79,8 +79,10 @@ int run_distributed_render(const cli::RenderJob& job, const MpiOptions& options)
   try {
     tf = cli::choose_transfer_function(job.tf, range_stand_in(grid.type, -range[0], range[1]));
     if (has_brick) {
-      p.brick = BrickRegion{grid.grid.dims, grid.grid.origin_mm, tree.leaves[std::size_t(w.rank)],
-                            stored[std::size_t(w.rank)], -range[0], range[1]};
+      // One rank holds the whole volume: the ordinary render (with empty-space skipping).
+      if (w.size > 1)
+        p.brick = BrickRegion{grid.grid.dims, grid.grid.origin_mm, tree.leaves[std::size_t(w.rank)],
+                              stored[std::size_t(w.rank)], -range[0], range[1]};
       RenderResult r = render(brick, tf, p);
       partial = std::move(r.image);
       stats = r.stats;

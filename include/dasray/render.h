@@ -94,8 +94,8 @@ struct RenderParams {
   const std::atomic<bool>* cancel = nullptr;
   // Sort-last rendering (dasray-mpi): the volume is one brick of a larger one; rays are cut to
   // the brick's owned box on the global sample lattice and the result is its partial image
-  // (brick.h says what is exact). Renders it on the scalar path, without empty-space skipping
-  // in the fixed, mip and iso modes.
+  // (brick.h says what is exact). Renders it on the scalar path; of the global-lattice modes
+  // only fixed skips empty space (with the brick's own macrocells).
   std::optional<BrickRegion> brick;
 };
 

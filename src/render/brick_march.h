@@ -11,6 +11,7 @@
 
 #include "dasray/brick.h"
 #include "dasray/gradient_table.h"
+#include "empty_space.h"
 #include "march.h"
 
 namespace dasray {
@@ -156,8 +157,33 @@ PixelOut march_brick(const BrickField<T, F>& field, const RayContext& ctx, const
     counters->sampling_ticks += stage_ticks() - c0;
     return out;
   }
+  // Empty-space skipping with the brick's own cells, in its index space: a sample in an empty
+  // cell classifies as transparent, so leaving it out changes nothing. Which cell a sample is
+  // in is decided from its exact position; the jump to the cell's exit (found on a ray shifted
+  // into the brick's index space, so a hair off) is checked against that and shortened if needed.
+  const IndexRay local{{ray.origin.x - field.shift.x, ray.origin.y - field.shift.y, ray.origin.z - field.shift.z},
+                       ray.direction};
+  const RayInverse inverse(local);
+  const CellSkipper& cells = ctx.skipper;
+  const auto cell_index = [&](std::int64_t k) {
+    const Vec3f q = field.local(ray.at(position(k)));
+    return std::size_t(detail::cell_of(q.x, cells.max_x)) +
+           std::size_t(cells.cells_x) * (std::size_t(detail::cell_of(q.y, cells.max_y)) +
+                                         std::size_t(cells.cells_y) * std::size_t(detail::cell_of(q.z, cells.max_z)));
+  };
   float tau = 0;
   for (std::int64_t k = kb; k < ke; ++k) {
+    if (cells) {
+      const std::size_t cell = cell_index(k);
+      if (!cells.occupied[cell]) {
+        const CellVisit visit = visit_cell(cells, local, inverse, position(k));
+        std::int64_t next = std::clamp<std::int64_t>(first_sample_at_or_after(visit.t_exit, t0, dt, offset, ke), k + 1, ke);
+        while (next - 1 > k && cell_index(next - 1) != cell) --next;
+        counters->samples -= next - k;
+        k = next - 1;
+        continue;
+      }
+    }
     const float t = position(k), length = segment_length(k);
     const std::uint32_t e = table.index(field.value(ray.at(t)));
     const Rgba& entry = table.entries[e];

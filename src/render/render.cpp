@@ -325,8 +325,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     gradients = &built;
   }
   if (shade_from_table) ctx.shading_table = gradients;
-  // A global-lattice brick render has no skipping (the brick's cells are in its own index
-  // space) and its field shades from the table itself, in the brick's index space.
+  // A global-lattice brick's field shades from the table itself, in the brick's index space.
   const bool lattice_brick = params.brick && !is_das(params.mode);
   if (lattice_brick) {
     gradients = ctx.shading_table;
@@ -335,7 +334,10 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   MacrocellGrid built_cells;
   CellOccupancy occupancy;
   SkipRule rule;
-  if (params.empty_space_skipping && !lattice_brick && skip_rule_for(params.mode, ctx.isovalue, &rule)) {
+  // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
+  // single-process march without skipping places them.
+  if (params.empty_space_skipping && !(lattice_brick && params.mode != RenderMode::fixed) &&
+      skip_rule_for(params.mode, ctx.isovalue, &rule)) {
     if (cells != nullptr && !(cells->voxel_dims() == source->dims()))
       throw Error(ErrorKind::argument, "macrocell grid was built for a volume of other dims");
     if (cells == nullptr) {
