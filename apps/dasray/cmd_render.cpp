@@ -17,6 +17,7 @@
 #include "dasray/macrocell_grid.h"
 #include "dasray/smooth.h"
 #include "dasray/render.h"
+#include "render_job.h"
 #include "render_settings.h"
 #include "view_presets.h"
 #include "volume_source.h"
@@ -91,7 +92,7 @@ void check_output_path(const std::string& path, const std::string& what) {
     throw Error(ErrorKind::io, "cannot write " + path + ": folder '" + parent.string() + "' does not exist");
 }
 
-int run_render(RenderOptions& o) {
+int run_render(RenderOptions& o, const RenderRunner& runner) {
   const auto [width, height] = parse_size(o.size);
   RenderParams& p = o.params;
   p.width = width;
@@ -109,6 +110,7 @@ int run_render(RenderOptions& o) {
   if (!o.view.empty()) apply_view(o.view, p.camera);
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
+  if (runner) return runner(RenderJob{o.source, o.tf, p, o.mode, o.output, o.float_output, o.json});
 
   check_output_path(o.output, "-o");
   if (!o.float_output.empty()) check_output_path(o.float_output, "--float-output");
@@ -189,7 +191,9 @@ int run_render(RenderOptions& o) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app, Action& action) {
+void add_render_command(CLI::App& app, Action& action) { add_render_command(app, action, RenderRunner{}); }
+
+void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
   o->source.add_options(*cmd);
@@ -264,9 +268,9 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
-  cmd->callback([o, cmd, &action] {
+  cmd->callback([o, cmd, &action, runner] {
     o->angles_given = cmd->count("--azimuth") + cmd->count("--elevation") + cmd->count("--view") > 0;
-    action = [o] { return run_render(*o); };
+    action = [o, runner] { return run_render(*o, runner); };
   });
 }
 

@@ -39,6 +39,9 @@ struct VolumeSource {
   // With --resample, the loaded volume is then resampled trilinearly over the same box.
   Volume load(MedicalInfo* info = nullptr) const;
   Volume load_as_stored(MedicalInfo* info) const;
+  // The raw layout --dims/--type/--spacing/--endian/--header-bytes give, if any; throws
+  // argument when it is incomplete.
+  std::optional<RawLayout> raw_layout() const;
   std::string describe() const { return input.empty() ? "phantom " + phantom : input; }
   // Empty when the header (or --orientation) gives the voxel-to-patient mapping; else the line
   // to print: "no orientation in header: assuming LPS, +z superior".
