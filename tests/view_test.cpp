@@ -162,7 +162,7 @@ TEST(ViewPresets, CliRendersTheViewsAndRejectsBadOnes) {
     const fs::path png = dir / (std::string(e.view) + ".png");
     std::string text;
     ASSERT_EQ(0, test::run_cli("render '" + (dir / "blob.raw").string() + "' --view " + e.view +
-                                   " --ortho --no-shading --no-jitter --window 50 --level 100 --size 64x64 -o '" +
+                                   " --ortho --no-shading --no-jitter --window 50 --level 100 --size 64x64 --fit box -o '" +
                                    png.string() + "'",
                                &text))
         << text;

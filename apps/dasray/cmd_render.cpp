@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -106,6 +108,15 @@ int run_render(RenderOptions& o) {
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
 
+  // What the defaults chose: one line each on stderr, or with --json the "notes" array (so
+  // that stdout and stderr merged still parse).
+  std::vector<std::string> notes;
+  auto note = [&](const std::string& line) {
+    if (o.json)
+      notes.push_back(line);
+    else
+      std::fprintf(stderr, "dasray: %s\n", line.c_str());
+  };
   check_output_path(o.output, "-o");
   if (!o.float_output.empty()) check_output_path(o.float_output, "--float-output");
 
@@ -115,24 +126,24 @@ int run_render(RenderOptions& o) {
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
   if (const std::string guess = o.source.orientation_guess(); !guess.empty())
-    std::fprintf(stderr, "dasray: %s (set it with --orientation CODE or --flip x|y|z)\n", guess.c_str());
+    note(guess + " (set it with --orientation CODE or --flip x|y|z)");
   TransferFunction tf;
   if (o.tf.tf_file.empty() && o.tf.window <= 0 && o.tf.preset.empty()) {
     const FirstPicture first = choose_first_picture(volume, &medical, p.mode);
     tf = first.tf;
     if (std::isnan(p.isovalue) && !p.enhance) p.isovalue = first.isovalue;
-    std::fprintf(stderr, "dasray: %s\n", first.reason.c_str());
+    note(first.reason);
   } else {
     tf = choose_transfer_function(o.tf, volume);
   }
   if (std::string why; !o.no_shading && too_few_slices_to_shade(volume, &why)) {
     p.shading.enabled = false;
-    std::fprintf(stderr, "dasray: %s\n", why.c_str());
+    note(why);
   }
   if (!o.angles_given) {
     std::string why;
     p.camera = default_view_for_shape(volume, p.camera, &why);
-    if (!why.empty()) std::fprintf(stderr, "dasray: %s\n", why.c_str());
+    if (!why.empty()) note(why);
   }
   MacrocellGrid cells;
   if (o.fit == "content" && !p.enhance) {
@@ -164,7 +175,10 @@ int run_render(RenderOptions& o) {
   write_png(o.output, to_rgb8(result.image));
   if (!o.float_output.empty()) write_float_image(o.float_output, result.image);
   if (o.json) {
-    std::printf("%s\n", stats_json(result.stats, load_ms, o, volume, tf.name()).dump(2).c_str());
+    nlohmann::json j = stats_json(result.stats, load_ms, o, volume, tf.name());
+    j["notes"] = notes;
+    j["empty"] = empty;
+    std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s -> %s (%dx%d, %s, %s)\n", o.source.describe().c_str(), o.output.c_str(), width, height,
                 o.mode.c_str(), tf.name().c_str());
