@@ -18,8 +18,8 @@ namespace dasray {
 struct VolumeProperty {
   std::string name;
   // Colour and scalar opacity merged on the union of their nodes (both piecewise linear, so
-  // the merge is exact). Opacity is per voxel of the smallest spacing, as Slicer's default
-  // scalar opacity unit distance (the volume's smallest spacing) has it.
+  // the merge is exact). Slicer's opacities are taken as dasray's: per voxel of the smallest
+  // spacing (docs/PRESETS.md, "Opacity units").
   // Its gradientOpacity is the TF's gradient_opacity() (magnitude in value per mm).
   TransferFunction tf;
   Shading shading;
