@@ -300,6 +300,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
+  if (params.brick) check_brick(volume, params);
   // Preprocessing: fuzzy enhancement (§3.1), the classification table and, for DAS, the
   // gradient table (eq. 10). An enhanced copy gets its own gradient table.
   double isovalue = params.isovalue;
@@ -313,7 +314,6 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     gradients = nullptr;
     cells = nullptr;
   }
-  if (params.brick) check_brick(volume, params);
   const TfTable table = params.brick ? TfTable::build(tf, params.brick->value_min, params.brick->value_max)
                                      : TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
