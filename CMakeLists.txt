@@ -44,6 +44,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 else()
   list(REMOVE_ITEM dasray_sources ${dasray_simd_source})
 endif()
+# The packet core (src/render/packet/) is compiled for each SIMD target by Google Highway and
+# dispatched at run time; contraction off keeps it bit-identical to the scalar path.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/render/packet/march_fixed_packet.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+find_library(HWY_LIBRARY hwy REQUIRED)
+find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 add_library(dasray ${dasray_sources})
 add_library(dasray::dasray ALIAS dasray)
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -52,7 +58,8 @@ endif()
 target_include_directories(dasray PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
+target_include_directories(dasray SYSTEM PRIVATE ${HWY_INCLUDE_DIR})
+target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ${HWY_LIBRARY} ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:dasray_warnings>)
 # Medical formats (issue 5): DICOM via GDCM, NIfTI via niftilib, .inv3 via libarchive + tinyxml2.
 # Debian's GDCMConfig.cmake needs libgdcm-tools installed; its NIFTIConfig.cmake points at a

@@ -54,7 +54,10 @@ double process_cpu_seconds() {
 }
 
 // Args: mode (0 fixed, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
-// SIMD kernels, shading from the gradient table.
+// SIMD (0: scalar; 1: the AVX2 trilinear run kernel, the per-ray path before the packet core;
+// 2: the packet core on the best target, AVX-512 where present; 3: the packet core on AVX2),
+// shading from the gradient table. The packet core runs only what it knows (the fixed mode);
+// other modes take the per-ray path whatever this says.
 void BM_Frame(benchmark::State& state) {
   const Scene& s = scene();
   const TransferFunction tf = make_preset("ct-bone", s.volume);
@@ -65,8 +68,10 @@ void BM_Frame(benchmark::State& state) {
   p.threads = static_cast<int>(state.range(3));
   p.width = p.height = static_cast<int>(state.range(4));
   set_simd_kernels(state.range(5) != 0);
+  set_packet_core(state.range(5) >= 2);
+  if (state.range(5) == 3 && !set_packet_target("avx2")) state.SkipWithError("no AVX2");
   p.shade_from_table = state.range(6) != 0;
-  std::int64_t samples = 0, frames = 0;
+  std::int64_t samples = 0, frames = 0, lane_steps = 0, busy_lane_steps = 0;
   double cpu = 0;
   std::vector<double> frame_ms;
   for (auto _ : state) {
@@ -78,9 +83,14 @@ void BM_Frame(benchmark::State& state) {
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     cpu += process_cpu_seconds() - c0;
     samples += r.stats.samples;
+    lane_steps += r.stats.packet_lane_steps;
+    busy_lane_steps += r.stats.packet_busy_lane_steps;
     ++frames;
   }
   set_simd_kernels(true);
+  set_packet_core(true);
+  set_packet_target("auto");
+  state.counters["lane_use"] = lane_steps > 0 ? double(busy_lane_steps) / double(lane_steps) : 0.0;
   state.counters["samples_per_core_s"] = cpu > 0 ? double(samples) / cpu : 0.0;
   state.counters["samples_per_frame"] = double(samples) / double(frames);
   std::sort(frame_ms.begin(), frame_ms.end());
@@ -94,16 +104,20 @@ BENCHMARK(BM_Frame)
     ->Args({3, 50, 1, 2, 512, 1, 1})   // DAS (safe), target <= 50 ms
     ->Args({3, 50, 0, 2, 512, 1, 1})   // DAS, the paper's rule alone
     ->Args({3, 50, 0, 2, 512, 1, 0})   // DAS before issue 7: no skipping, shading per sample
-    ->Args({0, 50, 1, 2, 512, 1, 1})   // fixed 0.5 + ESS + ERT, target <= 70 ms
-    ->Args({0, 50, 0, 2, 512, 1, 1})   // fixed 0.5 + ERT, no skipping
+    ->Args({0, 50, 1, 2, 512, 2, 1})   // fixed 0.5 + ESS + ERT, packet core (best target)
+    ->Args({0, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({0, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
+    ->Args({0, 50, 0, 2, 512, 2, 1})   // fixed 0.5 + ERT, no skipping, packet core
+    ->Args({0, 50, 0, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({0, 50, 0, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({0, 50, 0, 2, 512, 0, 1})   // the same, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 1})   // fixed 0.5 + ESS + ERT, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 0})   // ... and shading from central differences per sample
     ->Args({0, 50, 0, 2, 512, 0, 0})   // the baseline before issue 7: no ESS, scalar, no table
     ->Args({4, 50, 1, 2, 512, 1, 1})   // das-iso, target <= 20 ms
     ->Args({4, 50, 0, 2, 512, 1, 0})   // das-iso before issue 7
-    ->Args({0, 50, 1, 1, 512, 1, 1})   // scaling: one thread
-    ->Args({0, 50, 1, 2, 256, 1, 1})   // scaling: a quarter of the pixels
+    ->Args({0, 50, 1, 1, 512, 2, 1})   // scaling: one thread
+    ->Args({0, 50, 1, 2, 256, 2, 1})   // scaling: a quarter of the pixels
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(12);

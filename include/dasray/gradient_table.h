@@ -56,6 +56,8 @@ class GradientTable {
     }
     return {out[0], out[1], out[2]};
   }
+  // The int16 triples, x fastest (the packet core gathers from them).
+  const std::int16_t* raw() const { return grad_.get(); }
   Vec3f at(int i, int j, int k) const {
     const std::int16_t* g = &grad_[3 * (std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k))];
     return {g[0] * scale_, g[1] * scale_, g[2] * scale_};

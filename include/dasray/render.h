@@ -107,6 +107,9 @@ struct RenderStats {
   std::int64_t bisection_iterations = 0;  // field evaluations spent refining isosurface hits
   int threads = 0;
   double isovalue = 0;  // the T the iso and DAS modes used
+  // The packet core (set_packet_core): lane-steps it ran and those whose lane held a ray;
+  // busy / total is its lane utilisation. Both 0 when every ray took the scalar path.
+  std::int64_t packet_lane_steps = 0, packet_busy_lane_steps = 0;
   bool cancelled = false;  // RenderParams::cancel stopped the render before every tile was drawn
   StageTimes times;
   double samples_per_ray() const { return rays ? double(samples) / double(rays) : 0.0; }
@@ -140,5 +143,18 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
 // benchmarks: turn them off or on for renders that start afterwards.
 void set_simd_kernels(bool enabled);
 bool simd_kernels_available();
+
+// The packet core (src/render/packet/): rays marched 8 (AVX2) or 16 (AVX-512) at a time in
+// SIMD lanes, chosen at run time through Google Highway. It renders what it knows -- the
+// fixed mode on 16-bit voxels, trilinear, shaded from the gradient table or unshaded, without
+// distance weights -- bit-identical to the scalar per-ray path, which renders everything else
+// and stays the reference. For tests and benchmarks: turn it off or on, limit it to one
+// target ("avx2", "avx512"; "auto" lifts the limit; false if unknown or absent), and ask
+// which target and width it runs ("AVX2" / "AVX3" / "none", 0 lanes when unavailable).
+void set_packet_core(bool enabled);
+bool packet_core_available();
+bool set_packet_target(const char* name);
+const char* packet_core_target();
+int packet_core_lanes();
 
 }  // namespace dasray

@@ -77,6 +77,7 @@ inline float optical_depth_mm(const RayContext& ctx, float sigma, float length_m
 struct RayCounters {
   std::int64_t rays = 0, samples = 0, terminated_early = 0, bisection_iterations = 0;
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
+  std::int64_t lane_steps = 0, busy_lane_steps = 0;  // the packet core's lane utilisation
 };
 
 // std::fmin is an out-of-line libm call without -ffast-math; the loops only need this.

@@ -18,6 +18,7 @@
 #include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "march_das.h"
+#include "packet/packet_batch.h"
 #include "ray_clip.h"
 
 namespace dasray {
@@ -25,6 +26,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kTile = 16;
+std::atomic<bool> g_packet_core{true};
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -103,6 +105,34 @@ IndexRay to_index(const Ray& ray, const Volume& geometry) {
 }
 
 template <class Field>
+struct IsPacketField : std::false_type {};
+template <class T>
+struct IsPacketField<VoxelField<T, Filter::trilinear>>
+    : std::bool_constant<std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>> {};
+
+// "Packet core only for what it knows": the fixed mode on 16-bit voxels, trilinear, shaded
+// from the gradient table or unshaded, no distance weights, and MIP on the same voxels, all
+// within 32-bit gather offsets.
+// Anything else (other modes, options added later) stays on the scalar per-ray path.
+template <class Field>
+bool packet_scene_for(const Field& field, const RayContext& ctx, const RenderParams& p, packet::FixedScene* scene) {
+  if constexpr (IsPacketField<Field>::value) {
+    const auto& g = field.grid;
+    const bool fits = g.nx >= 2 && std::int64_t(g.nx) * g.ny * g.nz < (std::int64_t(1) << 31) / 6;
+    const bool mip = p.mode == RenderMode::mip;
+    if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
+    if (!mip && (p.mode != RenderMode::fixed || ctx.distance_weighted ||
+                 (ctx.shading.enabled && ctx.shading_table == nullptr)))
+      return false;
+    const bool shaded = !mip && ctx.shading.enabled;
+    *scene = {g.voxels, std::is_signed_v<std::remove_cv_t<std::remove_pointer_t<decltype(g.voxels)>>>, g.nx, g.ny, g.nz,
+              shaded ? ctx.shading_table->raw() : nullptr, shaded ? ctx.shading_table->scale() : 1.0f, &ctx, mip};
+    return true;
+  }
+  return false;
+}
+
+template <class Field>
 RenderResult cast_all(const Field& field, const Volume& geometry, const RayContext& ctx, const RenderParams& p,
                       const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
   const Camera camera = Camera::fit(p.camera, geometry, p.width, p.height);
@@ -117,11 +147,52 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   TickCalibration calibration;
   const RayClip clip(p);
   std::atomic<bool> cancelled{false};
+  packet::FixedScene scene;
+  const bool packets = packet_scene_for(field, ctx, p, &scene);
+
+  // The packet core's tile: the same per-pixel setup as below, gathered into a batch in
+  // 4 x 4 pixel blocks, then marched in lanes.
+  auto render_tile_packets = [&](int x0, int y0, RayCounters& counters) {
+    const std::uint64_t c0 = stage_ticks();
+    packet::RayBatch batch;
+    for (int by = y0; by < std::min(y0 + kTile, p.height); by += 4)
+      for (int bx = x0; bx < std::min(x0 + kTile, p.width); bx += 4)
+        for (int py = by; py < std::min(by + 4, p.height); ++py)
+          for (int px = bx; px < std::min(bx + 4, p.width); ++px) {
+            const Ray world_ray = camera.ray(px, py);
+            const IndexRay ray = to_index(world_ray, geometry);
+            double t_enter, t_exit;
+            const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
+            if (!intersect_box(index_ray, box, &t_enter, &t_exit) || !clip.narrow(ray, world_ray, &t_enter, &t_exit))
+              continue;
+            ++counters.rays;
+            const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
+            const int i = batch.count++;
+            batch.ox[i] = ray.origin.x, batch.oy[i] = ray.origin.y, batch.oz[i] = ray.origin.z;
+            batch.dx[i] = ray.direction.x, batch.dy[i] = ray.direction.y, batch.dz[i] = ray.direction.z;
+            batch.t0[i] = float(t_enter), batch.t1[i] = float(t_exit);
+            batch.offset[i] = p.jitter ? pixel_jitter(px, py) : 0.5f;
+            batch.vx[i] = view.view_index.x, batch.vy[i] = view.view_index.y, batch.vz[i] = view.view_index.z;
+            batch.pixel[i] = py * p.width + px;
+          }
+    packet::BatchOut out;
+    packet::march(scene, batch, &out);
+    for (int i = 0; i < batch.count; ++i) {
+      float* dst = &result.image.pixels[std::size_t(batch.pixel[i]) * 4];
+      dst[0] = out.r[i], dst[1] = out.g[i], dst[2] = out.b[i], dst[3] = out.a[i];
+    }
+    counters.samples += out.samples;
+    counters.terminated_early += out.terminated_early;
+    counters.lane_steps += out.lane_steps;
+    counters.busy_lane_steps += out.busy_lane_steps;
+    counters.sampling_ticks += stage_ticks() - c0;  // the packet core does not split the stages
+  };
 
   auto render_tile = [&](int tile) {
     if (p.cancel && p.cancel->load(std::memory_order_relaxed)) return cancelled.store(true);
     RayCounters& counters = per_thread.local();
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    if (packets) return render_tile_packets(x0, y0, counters);
     for (int py = y0; py < std::min(y0 + kTile, p.height); ++py) {
       for (int px = x0; px < std::min(x0 + kTile, p.width); ++px) {
         const std::uint64_t setup = stage_ticks();
@@ -184,6 +255,8 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
     stats.samples += c.samples;
     stats.terminated_early += c.terminated_early;
     stats.bisection_iterations += c.bisection_iterations;
+    stats.packet_lane_steps += c.lane_steps;
+    stats.packet_busy_lane_steps += c.busy_lane_steps;
     sampling_ticks += c.sampling_ticks;
     drawing_ticks += c.drawing_ticks;
   }
@@ -285,5 +358,11 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
                                {float(d.x - 1), float(d.y - 1), float(d.z - 1)}};
   return cast_all(analytic, geometry, ctx, params, nullptr, start, ms_since(start));
 }
+
+void set_packet_core(bool enabled) { g_packet_core.store(enabled); }
+bool packet_core_available() { return packet::fixed_available(); }
+bool set_packet_target(const char* name) { return packet::force_target(name); }
+const char* packet_core_target() { return packet::target_name(); }
+int packet_core_lanes() { return packet::lanes(); }
 
 }  // namespace dasray

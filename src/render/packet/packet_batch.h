@@ -1,0 +1,62 @@
+#pragma once
+// The packet core's interface: a tile's rays, set up by the scalar code exactly as the per-ray
+// path sets them up, marched W at a time in SIMD lanes (W = 8 on AVX2, 16 on AVX-512), one
+// ray per lane. A lane that finishes takes the tile's next ray, so a long ray does not idle
+// the others. What it marches is a pure function of each ray, so the image does not depend
+// on the lane a ray ran in, the thread or the tile order.
+//
+// It knows the fixed-step composite mode (int16/uint16 voxels, trilinear, shading from the
+// gradient table or none, no distance weights) and MIP (the same voxels); render() keeps
+// every other case on the scalar per-ray path, the tested reference.
+#include <cstdint>
+
+#include "dasray/gradient_table.h"
+#include "dasray/sampling.h"
+#include "../ray_context.h"
+
+namespace dasray::packet {
+
+inline constexpr int kMaxRays = 256;  // one 16 x 16 tile
+
+// Rays of one tile in structure-of-arrays form, in the order lanes take them (4 x 4 pixel
+// blocks, so a packet's first rays are neighbours: a 2 x 4 or 4 x 4 footprint).
+struct RayBatch {
+  int count = 0;
+  alignas(64) float ox[kMaxRays], oy[kMaxRays], oz[kMaxRays];  // index space
+  alignas(64) float dx[kMaxRays], dy[kMaxRays], dz[kMaxRays];  // per mm of t
+  alignas(64) float t0[kMaxRays], t1[kMaxRays], offset[kMaxRays];
+  alignas(64) float vx[kMaxRays], vy[kMaxRays], vz[kMaxRays];  // ShadingRay::view_index
+  int pixel[kMaxRays];  // y * width + x
+};
+
+struct BatchOut {
+  alignas(64) float r[kMaxRays], g[kMaxRays], b[kMaxRays], a[kMaxRays];
+  std::int64_t samples = 0, terminated_early = 0;
+  std::int64_t lane_steps = 0, busy_lane_steps = 0;  // lane utilisation = busy / lane_steps
+};
+
+// Everything a fixed-step march reads that is the same for every ray of a render.
+struct FixedScene {
+  const void* voxels = nullptr;  // int16 or uint16, x fastest
+  bool is_signed = true;
+  int nx = 0, ny = 0, nz = 0;
+  const std::int16_t* gradients = nullptr;  // GradientTable::raw(); nullptr: shading off
+  float gradient_scale = 1;
+  const RayContext* ctx = nullptr;
+  bool mip = false;  // march_mip instead of march_fixed
+};
+
+// Whether a SIMD target the packet core was built for (AVX2, AVX-512) runs on this CPU.
+bool fixed_available();
+// The lanes a packet has on the chosen target (0 when unavailable).
+int lanes();
+// "AVX2", "AVX3" (AVX-512) or "none".
+const char* target_name();
+// Limits dispatch to one target ("avx2", "avx512") or lifts the limit ("auto"); returns false
+// for an unknown name or a target this CPU lacks. For tests and benchmarks.
+bool force_target(const char* name);
+
+// Marches every ray of `batch` at a fixed step and writes its premultiplied colour to `out`.
+void march(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
+
+}  // namespace dasray::packet

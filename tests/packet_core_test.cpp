@@ -1,0 +1,172 @@
+// The packet core (src/render/packet/) against the scalar per-ray path, its reference: the
+// same image, bit for bit (tolerance 0), and the same sample counts, on both SIMD widths, on
+// random views that graze the volume's faces, with crop boxes, clip planes, jitter, shading
+// on and off, skipping on and off and 16-bit volumes of both signs. Modes the core does not
+// know must fall back to the scalar path.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "dasray/phantom.h"
+#include "dasray/render.h"
+
+namespace dasray {
+namespace {
+
+struct Restore {
+  ~Restore() {
+    set_packet_core(true);
+    set_packet_target("auto");
+  }
+};
+
+// Noise plus a smooth blob, so the field has sharp and flat parts, empty cells and occupied ones.
+Volume noisy_volume(ScalarType type, Dims dims, std::uint32_t seed) {
+  Volume v(dims, type, {0.9, 1.1, 1.4}, {-10, 5, 3});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(-150, 150);
+  const double base = type == ScalarType::int16 ? -1000 : 0;
+  for (std::int64_t k = 0; k < dims.z; ++k)
+    for (std::int64_t j = 0; j < dims.y; ++j)
+      for (std::int64_t i = 0; i < dims.x; ++i) {
+        const double x = (i - dims.x / 2.0) / dims.x, y = (j - dims.y / 2.0) / dims.y, z = (k - dims.z / 2.0) / dims.z;
+        const double r2 = x * x + y * y + z * z;
+        const double blob = r2 < 0.12 ? 2200 * (0.12 - r2) / 0.12 : 0;
+        v.set_value(i, j, k, base + blob + (r2 < 0.2 ? noise(rng) : 0) + (i == 0 || k == dims.z - 1 ? 1800 : 0));
+      }
+  v.update_range();
+  return v;
+}
+
+TransferFunction ramp_tf() {
+  return TransferFunction({{-1000, {0, 0, 0, 0}},
+                           {-200, {0.8f, 0.5f, 0.4f, 0.0f}},
+                           {100, {0.9f, 0.6f, 0.5f, 0.05f}},
+                           {700, {1, 0.95f, 0.9f, 0.4f}},
+                           {2000, {1, 1, 1, 0.9f}}});
+}
+
+RenderParams random_params(std::mt19937& rng, const Volume& v) {
+  std::uniform_real_distribution<double> u(0, 1);
+  RenderParams p;
+  p.width = 40 + int(u(rng) * 30);
+  p.height = 36 + int(u(rng) * 30);
+  p.camera.azimuth_deg = u(rng) * 360;
+  p.camera.elevation_deg = u(rng) * 180 - 90;
+  p.camera.zoom = 0.8 + u(rng) * 2.5;           // zoomed in: many rays meet the faces or miss
+  p.camera.pan_x = u(rng) * 1.6 - 0.8;
+  p.camera.pan_y = u(rng) * 1.6 - 0.8;
+  p.camera.orthographic = u(rng) < 0.3;
+  p.step_voxels = 0.3 + u(rng) * 1.2;
+  p.jitter = u(rng) < 0.7;
+  p.early_termination = u(rng) < 0.8;
+  p.termination_opacity = 0.9 + u(rng) * 0.099;
+  p.empty_space_skipping = u(rng) < 0.7;
+  p.shading.enabled = u(rng) < 0.8;
+  if (u(rng) < 0.2) p.mode = RenderMode::mip;
+  p.threads = 2;
+  const Dims d = v.dims();
+  if (u(rng) < 0.4) {
+    const double ax = u(rng) * d.x / 2, ay = u(rng) * d.y / 2, az = u(rng) * d.z / 2;
+    p.crop = CropBox{ax, ax + 2 + u(rng) * d.x / 2, ay, ay + 2 + u(rng) * d.y / 2, az, az + 2 + u(rng) * d.z / 2};
+  }
+  if (u(rng) < 0.4) p.clip = ClipPlane{{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, u(rng) * 20 - 10};
+  return p;
+}
+
+void expect_same(const RenderResult& packet, const RenderResult& scalar, const std::string& what) {
+  if (scalar.stats.samples > 0) EXPECT_GT(packet.stats.packet_lane_steps, 0) << what << ": the packet core did not run";
+  EXPECT_EQ(scalar.stats.packet_lane_steps, 0) << what;
+  EXPECT_EQ(packet.stats.samples, scalar.stats.samples) << what;
+  EXPECT_EQ(packet.stats.rays, scalar.stats.rays) << what;
+  EXPECT_EQ(packet.stats.terminated_early, scalar.stats.terminated_early) << what;
+  ASSERT_EQ(packet.image.pixels.size(), scalar.image.pixels.size());
+  std::size_t differ = 0;
+  float worst = 0;
+  for (std::size_t i = 0; i < packet.image.pixels.size(); ++i) {
+    const float d = std::fabs(packet.image.pixels[i] - scalar.image.pixels[i]);
+    differ += d != 0;
+    worst = std::max(worst, d);
+  }
+  EXPECT_EQ(differ, 0u) << what << ": " << differ << " channels differ, worst by " << worst;
+}
+
+void compare_random_views(const char* target, int expected_lanes) {
+  Restore restore;
+  if (!set_packet_target(target)) GTEST_SKIP() << target << " is not available on this CPU: skipping";
+  ASSERT_EQ(packet_core_lanes(), expected_lanes);
+  std::mt19937 rng(12 + expected_lanes);
+  int compared = 0;
+  for (ScalarType type : {ScalarType::int16, ScalarType::uint16}) {
+    const Volume v = noisy_volume(type, {37, 29, 23}, 7u + unsigned(type));
+    const TransferFunction tf = type == ScalarType::int16
+                                    ? ramp_tf()
+                                    : TransferFunction({{0, {0, 0, 0, 0}}, {400, {0.5f, 0.7f, 0.9f, 0.1f}},
+                                                        {2400, {1, 1, 1, 0.8f}}});
+    for (int view = 0; view < 14; ++view) {
+      const RenderParams p = random_params(rng, v);
+      set_packet_core(true);
+      const RenderResult packet = render(v, tf, p);
+      set_packet_core(false);
+      const RenderResult scalar = render(v, tf, p);
+      expect_same(packet, scalar, std::string(target) + " view " + std::to_string(view) + " type " +
+                                      std::string(scalar_name(type)));
+      compared += scalar.stats.samples > 0;
+    }
+  }
+  EXPECT_GE(compared, 20) << "too few views met the volume";
+  std::printf("%s (%d lanes): %d random views that met the volume, bit-identical to the scalar path\n", target,
+              expected_lanes, compared);
+}
+
+TEST(PacketCore, Avx2MatchesScalarOnRandomViews) { compare_random_views("avx2", 8); }
+TEST(PacketCore, Avx512MatchesScalarOnRandomViews) { compare_random_views("avx512", 16); }
+
+TEST(PacketCore, PhantomMatchesScalarAndIsThreadCountIndependent) {
+  Restore restore;
+  if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
+  const Volume v = make_shepp_logan(80);
+  const TransferFunction tf = make_preset("ct-bone", v);
+  RenderParams p;
+  p.width = p.height = 96;
+  p.camera.azimuth_deg = 40;
+  p.threads = 1;
+  const RenderResult one = render(v, tf, p);
+  p.threads = 2;
+  const RenderResult two = render(v, tf, p);
+  EXPECT_EQ(one.image.pixels, two.image.pixels);
+  set_packet_core(false);
+  expect_same(two, render(v, tf, p), "phantom");
+  const double used = double(two.stats.packet_busy_lane_steps) / double(two.stats.packet_lane_steps);
+  EXPECT_GT(used, 0.5) << "lane utilisation";
+  std::printf("phantom: lane utilisation %.1f %%\n", 100 * used);
+}
+
+TEST(PacketCore, FallsBackToScalarForWhatItDoesNotKnow) {
+  Restore restore;
+  if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
+  const Volume v = make_shepp_logan(48);
+  const TransferFunction tf = make_preset("ct-bone", v);
+  RenderParams p;
+  p.width = p.height = 32;
+  auto lane_steps = [&](auto set) {
+    RenderParams q = p;
+    set(&q);
+    return render(v, tf, q).stats.packet_lane_steps;
+  };
+  EXPECT_GT(lane_steps([](RenderParams*) {}), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) { q->mode = RenderMode::das; }), 0);
+  EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::mip; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) { q->mode = RenderMode::iso; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) { q->filter = Filter::nearest; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) { q->shade_from_table = false; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) { q->distance.fn = DistanceFunction::f1; }), 0);
+  Volume f = make_sphere_distance(24, 8);  // float voxels
+  RenderParams q = p;
+  EXPECT_EQ(render(f, TransferFunction({{-1, {1, 1, 1, 0.5f}}, {1, {1, 1, 1, 0}}}), q).stats.packet_lane_steps, 0);
+}
+
+}  // namespace
+}  // namespace dasray
