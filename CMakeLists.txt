@@ -46,8 +46,8 @@ else()
 endif()
 # The packet core (src/render/packet/) is compiled for each SIMD target by Google Highway and
 # dispatched at run time; contraction off keeps it bit-identical to the scalar path.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/render/packet/march_fixed_packet.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+file(GLOB dasray_packet_sources CONFIGURE_DEPENDS src/render/packet/*.cpp)
+set_source_files_properties(${dasray_packet_sources} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 find_library(HWY_LIBRARY hwy REQUIRED)
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 add_library(dasray ${dasray_sources})

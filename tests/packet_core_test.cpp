@@ -65,7 +65,8 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
   p.termination_opacity = 0.9 + u(rng) * 0.099;
   p.empty_space_skipping = u(rng) < 0.7;
   p.shading.enabled = u(rng) < 0.8;
-  if (u(rng) < 0.2) p.mode = RenderMode::mip;
+  const double m = u(rng);
+  p.mode = m < 0.15 ? RenderMode::mip : (m < 0.45 ? RenderMode::das : (m < 0.6 ? RenderMode::das_iso : RenderMode::fixed));
   p.threads = 2;
   const Dims d = v.dims();
   if (u(rng) < 0.4) {
@@ -77,11 +78,15 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
 }
 
 void expect_same(const RenderResult& packet, const RenderResult& scalar, const std::string& what) {
-  if (scalar.stats.samples > 0) EXPECT_GT(packet.stats.packet_lane_steps, 0) << what << ": the packet core did not run";
+  if (scalar.stats.samples > 0) {
+    EXPECT_GT(packet.stats.packet_lane_steps, 0) << what << ": the packet core did not run";
+  }
   EXPECT_EQ(scalar.stats.packet_lane_steps, 0) << what;
   EXPECT_EQ(packet.stats.samples, scalar.stats.samples) << what;
   EXPECT_EQ(packet.stats.rays, scalar.stats.rays) << what;
   EXPECT_EQ(packet.stats.terminated_early, scalar.stats.terminated_early) << what;
+  EXPECT_EQ(packet.stats.bisection_iterations, scalar.stats.bisection_iterations) << what;
+  EXPECT_EQ(packet.depth_mm, scalar.depth_mm) << what;
   ASSERT_EQ(packet.image.pixels.size(), scalar.image.pixels.size());
   std::size_t differ = 0;
   float worst = 0;
@@ -105,18 +110,18 @@ void compare_random_views(const char* target, int expected_lanes) {
                                     ? ramp_tf()
                                     : TransferFunction({{0, {0, 0, 0, 0}}, {400, {0.5f, 0.7f, 0.9f, 0.1f}},
                                                         {2400, {1, 1, 1, 0.8f}}});
-    for (int view = 0; view < 14; ++view) {
+    for (int view = 0; view < 24; ++view) {
       const RenderParams p = random_params(rng, v);
       set_packet_core(true);
       const RenderResult packet = render(v, tf, p);
       set_packet_core(false);
       const RenderResult scalar = render(v, tf, p);
-      expect_same(packet, scalar, std::string(target) + " view " + std::to_string(view) + " type " +
-                                      std::string(scalar_name(type)));
+      expect_same(packet, scalar, std::string(target) + " view " + std::to_string(view) + " mode " +
+                                      std::to_string(int(p.mode)) + " type " + std::string(scalar_name(type)));
       compared += scalar.stats.samples > 0;
     }
   }
-  EXPECT_GE(compared, 20) << "too few views met the volume";
+  EXPECT_GE(compared, 30) << "too few views met the volume";
   std::printf("%s (%d lanes): %d random views that met the volume, bit-identical to the scalar path\n", target,
               expected_lanes, compared);
 }
@@ -157,7 +162,13 @@ TEST(PacketCore, FallsBackToScalarForWhatItDoesNotKnow) {
     return render(v, tf, q).stats.packet_lane_steps;
   };
   EXPECT_GT(lane_steps([](RenderParams*) {}), 0);
-  EXPECT_EQ(lane_steps([](RenderParams* q) { q->mode = RenderMode::das; }), 0);
+  EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::das; }), 0);
+  EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::das_iso; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) {
+              q->mode = RenderMode::das;
+              q->das.step_gradient = Filter::trilinear;
+            }),
+            0);
   EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::mip; }), 0);
   EXPECT_EQ(lane_steps([](RenderParams* q) { q->mode = RenderMode::iso; }), 0);
   EXPECT_EQ(lane_steps([](RenderParams* q) { q->filter = Filter::nearest; }), 0);

@@ -15,6 +15,7 @@ namespace dasray {
 // Per ray: 1 / direction, with the sign kept for zero components.
 struct RayInverse {
   Vec3f inv;
+  RayInverse() = default;
   explicit RayInverse(const IndexRay& ray)
       : inv{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z} {}
 };

@@ -10,6 +10,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
 #include <thread>
 
 #include "dasray/error.h"
@@ -26,7 +29,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kTile = 16;
-std::atomic<bool> g_packet_core{true};
+// DASRAY_PACKET=off|avx2|avx512|auto picks the packet core's use for a whole process (for
+// benchmarks and comparisons through the CLI); set_packet_core() overrides it.
+bool packet_core_from_environment() {
+  const char* env = std::getenv("DASRAY_PACKET");
+  if (env == nullptr) return true;
+  if (std::string_view(env) == "off") return false;
+  if (!packet::force_target(env))
+    std::fprintf(stderr, "dasray: DASRAY_PACKET=%s: expected off, avx2, avx512 or auto (or the CPU lacks it)\n", env);
+  return true;
+}
+std::atomic<bool> g_packet_core{packet_core_from_environment()};
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -104,29 +117,41 @@ IndexRay to_index(const Ray& ray, const Volume& geometry) {
   return {{float(o.x), float(o.y), float(o.z)}, {float(d.x), float(d.y), float(d.z)}};
 }
 
+bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
+
 template <class Field>
 struct IsPacketField : std::false_type {};
 template <class T>
 struct IsPacketField<VoxelField<T, Filter::trilinear>>
     : std::bool_constant<std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>> {};
 
-// "Packet core only for what it knows": the fixed mode on 16-bit voxels, trilinear, shaded
-// from the gradient table or unshaded, no distance weights, and MIP on the same voxels, all
-// within 32-bit gather offsets.
+// "Packet core only for what it knows": the fixed, das and das-iso modes on 16-bit voxels,
+// trilinear, shaded from the gradient table or unshaded, no distance weights, DAS with the
+// nearest step gradient; and MIP on the same voxels; all within 32-bit gather offsets.
 // Anything else (other modes, options added later) stays on the scalar per-ray path.
 template <class Field>
-bool packet_scene_for(const Field& field, const RayContext& ctx, const RenderParams& p, packet::FixedScene* scene) {
+bool packet_scene_for(const Field& field, const Volume& volume, const RayContext& ctx, const RenderParams& p,
+                      const GradientTable* gradients, packet::FixedScene* scene) {
   if constexpr (IsPacketField<Field>::value) {
     const auto& g = field.grid;
     const bool fits = g.nx >= 2 && std::int64_t(g.nx) * g.ny * g.nz < (std::int64_t(1) << 31) / 6;
-    const bool mip = p.mode == RenderMode::mip;
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
-    if (!mip && (p.mode != RenderMode::fixed || ctx.distance_weighted ||
-                 (ctx.shading.enabled && ctx.shading_table == nullptr)))
+    const bool mip = p.mode == RenderMode::mip, das = is_das(p.mode);
+    const bool table_shading = !ctx.shading.enabled || ctx.shading_table != nullptr;
+    if (!mip && !table_shading) return false;
+    if (ctx.distance_weighted && !mip) return false;
+    if (das && (p.das.step_gradient != Filter::nearest || gradients == nullptr || gradients->empty() ||
+                std::isnan(ctx.isovalue)))
       return false;
+    if (!mip && !das && p.mode != RenderMode::fixed) return false;
     const bool shaded = !mip && ctx.shading.enabled;
+    const GradientTable* table = das ? gradients : (shaded ? ctx.shading_table : nullptr);
     *scene = {g.voxels, std::is_signed_v<std::remove_cv_t<std::remove_pointer_t<decltype(g.voxels)>>>, g.nx, g.ny, g.nz,
-              shaded ? ctx.shading_table->raw() : nullptr, shaded ? ctx.shading_table->scale() : 1.0f, &ctx, mip};
+              table ? table->raw() : nullptr, table ? table->scale() : 1.0f, &ctx, mip};
+    scene->shaded = shaded;
+    scene->first_hit = p.mode == RenderMode::das_iso;
+    scene->volume = &volume;
+    scene->gradient_table = table;
     return true;
   }
   return false;
@@ -148,7 +173,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   const RayClip clip(p);
   std::atomic<bool> cancelled{false};
   packet::FixedScene scene;
-  const bool packets = packet_scene_for(field, ctx, p, &scene);
+  const bool packets = packet_scene_for(field, geometry, ctx, p, gradients, &scene);
 
   // The packet core's tile: the same per-pixel setup as below, gathered into a batch in
   // 4 x 4 pixel blocks, then marched in lanes.
@@ -176,11 +201,14 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
             batch.pixel[i] = py * p.width + px;
           }
     packet::BatchOut out;
-    packet::march(scene, batch, &out);
+    if (is_das(p.mode)) packet::march_das(scene, batch, &out);
+    else packet::march(scene, batch, &out);
     for (int i = 0; i < batch.count; ++i) {
       float* dst = &result.image.pixels[std::size_t(batch.pixel[i]) * 4];
       dst[0] = out.r[i], dst[1] = out.g[i], dst[2] = out.b[i], dst[3] = out.a[i];
+      result.depth_mm[std::size_t(batch.pixel[i])] = out.depth_mm[i];
     }
+    counters.bisection_iterations += out.bisection_iterations;
     counters.samples += out.samples;
     counters.terminated_early += out.terminated_early;
     counters.lane_steps += out.lane_steps;
@@ -274,7 +302,6 @@ RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const Re
   return cast_all(VoxelField<T, F>(volume), volume, ctx, p, gradients, start, preprocess_ms);
 }
 
-bool is_das(RenderMode mode) { return mode == RenderMode::das || mode == RenderMode::das_iso; }
 
 // What a ray looks for decides which cells it may skip; MIP looks at every value.
 bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {

@@ -6,8 +6,9 @@
 // on the lane a ray ran in, the thread or the tile order.
 //
 // It knows the fixed-step composite mode (int16/uint16 voxels, trilinear, shading from the
-// gradient table or none, no distance weights) and MIP (the same voxels); render() keeps
-// every other case on the scalar per-ray path, the tested reference.
+// gradient table or none, no distance weights), MIP and DAS / das-iso (the same voxels, the
+// nearest step gradient); render() keeps every other case on the scalar per-ray path, the
+// tested reference.
 #include <cstdint>
 
 #include "dasray/gradient_table.h"
@@ -31,7 +32,8 @@ struct RayBatch {
 
 struct BatchOut {
   alignas(64) float r[kMaxRays], g[kMaxRays], b[kMaxRays], a[kMaxRays];
-  std::int64_t samples = 0, terminated_early = 0;
+  float depth_mm[kMaxRays];  // das-iso's hit; +inf otherwise
+  std::int64_t samples = 0, terminated_early = 0, bisection_iterations = 0;
   std::int64_t lane_steps = 0, busy_lane_steps = 0;  // lane utilisation = busy / lane_steps
 };
 
@@ -44,6 +46,12 @@ struct FixedScene {
   float gradient_scale = 1;
   const RayContext* ctx = nullptr;
   bool mip = false;  // march_mip instead of march_fixed
+  // DAS: `gradients` is the step table (always set), `shaded` says whether to shade from it;
+  // the volume serves the scalar bisection of the rare lanes that meet a crossing.
+  bool shaded = false;
+  bool first_hit = false;  // das-iso
+  const Volume* volume = nullptr;
+  const GradientTable* gradient_table = nullptr;
 };
 
 // Whether a SIMD target the packet core was built for (AVX2, AVX-512) runs on this CPU.
@@ -55,6 +63,11 @@ const char* target_name();
 // Limits dispatch to one target ("avx2", "avx512") or lifts the limit ("auto"); returns false
 // for an unknown name or a target this CPU lacks. For tests and benchmarks.
 bool force_target(const char* name);
+
+// Marches every ray of `batch` with DAS (march_das with the nearest step gradient, no
+// distance weights): each lane predicts its own steps (eq. 8-9), the lanes that meet a
+// crossing refine it (Algorithm 1) in scalar code, the others composite in SIMD.
+void march_das(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
 
 // Marches every ray of `batch` at a fixed step and writes its premultiplied colour to `out`.
 void march(const FixedScene& scene, const RayBatch& batch, BatchOut* out);

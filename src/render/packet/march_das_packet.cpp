@@ -1,0 +1,301 @@
+// DAS in lanes (packet_batch.h, march_das): one ray per lane, each with its own position,
+// value, step-gradient and macrocell, so the dependent loads of one ray's step chain
+// (value and gradient at the next position, which the step after needs) overlap those of
+// the other W - 1 lanes instead of stalling alone. Written in march_das's operation order
+// and compiled with contraction off, so it gives march_das's image bit for bit.
+//
+// Per step, in SIMD: eq. 8's derivative, eq. 9's clamp, the material cap, the next position,
+// its value (four pair gathers) and nearest gradient (two gathers), and the piece up to it
+// (classification, optical depth, Blinn-Phong from the gradient table, "over"). Per lane in
+// scalar code: entering, the macrocell walk, finishing and taking the next ray, the length-
+// corrected opacity (std::exp, as march_das), and the rare steps that bracket a crossing
+// (Algorithm 1 and the two pieces it splits the step into).
+#include <cmath>
+
+#include "packet_batch.h"
+#include "../empty_space.h"
+#include "../march.h"
+#include "../shading.h"
+#include "dasray/das.h"
+
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3_DL)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/packet/march_das_packet.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "render/packet/packet_ops-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace dasray::packet {
+namespace HWY_NAMESPACE {
+
+struct DasLanes {
+  alignas(64) int ray[kMaxLanes], done[kMaxLanes], opaque[kMaxLanes];
+  alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
+  alignas(64) float t1[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
+  alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
+  alignas(64) float cell_end[kMaxLanes], jump[kMaxLanes];  // jump: a step floor to an empty cell's exit
+  alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes], depth[kMaxLanes];
+  RayInverse inverse[kMaxLanes];
+};
+
+template <class T>
+class DasControl {
+ public:
+  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s)
+      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s) {}
+
+  IndexRay ray(int l) const {
+    const DasLanes& s = *s_;
+    return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
+  }
+  float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
+
+  // Brings lane l to a step it must take (finishing rays and taking the tile's next ones),
+  // and walks its macrocells as march_das does before each step.
+  void settle(int l) {
+    DasLanes& s = *s_;
+    for (;;) {
+      if (s.ray[l] < 0) {
+        if (next_ >= batch_.count) return idle(l);
+        load(l, next_++);
+        continue;
+      }
+      if (s.done[l] || !(s.t[l] < s.t1[l])) {
+        finish(l);
+        continue;
+      }
+      s.jump[l] = -INFINITY;
+      if (ctx_.skipper && s.t[l] >= s.cell_end[l]) {
+        const CellVisit cell = visit_cell(ctx_.skipper, ray(l), s.inverse[l], s.t[l]);
+        if (cell.empty) s.jump[l] = cell.t_exit - s.t[l];
+        else s.cell_end[l] = cell.t_exit;
+      }
+      return;
+    }
+  }
+
+  // A step whose ends bracket the isovalue: Algorithm 1, then das-iso's surface or the two
+  // pieces the crossing splits the step into.
+  void cross(int l, float tn, float vn) {
+    DasLanes& s = *s_;
+    const float iso = ctx_.isovalue;
+    const float t = s.t[l], v = s.v[l];
+    const auto f = [&](float x) { return value(l, x) - iso; };
+    const Crossing c = bisect_crossing(f, t, v - iso, tn, vn - iso, ctx_.das_epsilon_mm, ctx_.das_max_iterations);
+    out_->bisection_iterations += c.iterations;
+    if (sc_.first_hit) {
+      s.depth[l] = c.t;
+      s.done[l] = 1;
+      const Rgba lit = shade(ctx_, ctx_.iso_color, surface_gradient(l, c.t), view(l));
+      s.r[l] = lit.r, s.g[l] = lit.g, s.b[l] = lit.b, s.a[l] = 1.0f;
+      s.opaque[l] = 1;
+      return;
+    }
+    piece(l, t, c.t - t, ctx_.table->index(v));
+    if (!s.done[l]) piece(l, c.t, tn - c.t, ctx_.table->index(vn));
+  }
+
+  // march_das's length-corrected opacity of a piece.
+  float piece_alpha(float sigma, float length) const { return (1.0f - std::exp(-sigma * length / ctx_.voxel_mm)) * 1.0f; }
+
+ private:
+  ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
+  Vec3f surface_gradient(int l, float t) const {
+    return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};
+  }
+  // add_piece and the drawing of it, for one lane.
+  void piece(int l, float t_piece, float length, std::uint32_t e) {
+    DasLanes& s = *s_;
+    const Rgba& entry = ctx_.table->entries[e];
+    s.tau[l] += entry.a * length;  // optical_depth_mm without a depth weight
+    if (s.tau[l] >= ctx_.termination_depth_mm) s.done[l] = s.opaque[l] = 1;
+    if (entry.a <= 0.0f || length <= 0.0f) return;
+    Rgba acc{s.r[l], s.g[l], s.b[l], s.a[l]};
+    composite_over(&acc, shade(ctx_, entry, surface_gradient(l, t_piece), view(l)), piece_alpha(entry.a, length));
+    s.r[l] = acc.r, s.g[l] = acc.g, s.b[l] = acc.b, s.a[l] = acc.a;
+  }
+  void load(int l, int i) {
+    DasLanes& s = *s_;
+    s.ray[l] = i;
+    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
+    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
+    s.t1[l] = batch_.t1[i];
+    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
+    s.inverse[l] = RayInverse(ray(l));
+    s.t[l] = min_of(batch_.t0[i] + batch_.offset[i] * ctx_.das_d1_mm, s.t1[l]);
+    s.v[l] = value(l, s.t[l]);
+    const Vec3f g = sc_.gradient_table->nearest(ray(l).at(s.t[l]));
+    s.gx[l] = g.x, s.gy[l] = g.y, s.gz[l] = g.z;
+    ++out_->samples;
+    s.done[l] = s.opaque[l] = 0;
+    s.cell_end[l] = -INFINITY;
+    s.jump[l] = -INFINITY;
+    s.tau[l] = s.r[l] = s.g[l] = s.b[l] = s.a[l] = 0.0f;
+    s.depth[l] = INFINITY;
+  }
+  void finish(int l) {
+    DasLanes& s = *s_;
+    const int i = s.ray[l];
+    out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l], out_->a[i] = s.a[l];
+    out_->depth_mm[i] = s.depth[l];
+    if (s.opaque[l]) ++out_->terminated_early;
+    s.ray[l] = -1;
+  }
+  void idle(int l) {
+    DasLanes& s = *s_;
+    s.ray[l] = -1;
+    s.done[l] = 0;
+    s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
+    s.t[l] = s.t1[l] = s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
+    s.jump[l] = -INFINITY;
+  }
+
+  const RayContext& ctx_;
+  const FixedScene& sc_;
+  GridView<T> grid_;
+  const RayBatch& batch_;
+  BatchOut* out_;
+  DasLanes* s_;
+  int next_ = 0;
+};
+
+// das_step() (eq. 8-9) for a vector, its rules applied from the weakest to the strongest.
+HWY_INLINE VF das_step_lanes(VF T, VF v, VF derivative, VF d1, VF d2) {
+  const DF df;
+  const VF x = hn::Div(hn::Sub(T, v), derivative);
+  VF r = hn::IfThenElse(hn::Le(x, d1), d1, x);
+  r = hn::IfThenElse(hn::Or(hn::Lt(x, hn::Zero(df)), hn::Ge(x, d2)), d2, r);
+  r = hn::IfThenElse(hn::IsNaN(x), d1, r);
+  const MF flat = hn::Le(hn::Abs(derivative), hn::Set(df, kFlatDerivative));
+  r = hn::IfThenElse(flat, hn::IfThenElse(hn::Eq(v, T), d1, d2), r);
+  return hn::IfThenElse(hn::Or(hn::IsNaN(T), hn::Or(hn::IsNaN(v), hn::IsNaN(derivative))), d1, r);
+}
+
+template <bool Signed, class T>
+void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
+  const DF df;
+  const DI di;
+  const int W = static_cast<int>(hn::Lanes(df));
+  const RayContext& ctx = *sc.ctx;
+  const TfTable& table = *ctx.table;
+  DasLanes s;
+  DasControl<T> control(sc, batch, out, &s);
+  for (int l = 0; l < W; ++l) {
+    s.ray[l] = -1;
+    s.done[l] = 0;
+    s.t[l] = s.t1[l] = 0.0f;
+  }
+  for (int i = 0; i < batch.count; ++i) {
+    out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
+    out->depth_mm[i] = INFINITY;
+  }
+  const Grid grid(sc);
+  const Shader shader(ctx);
+  const float* entries = reinterpret_cast<const float*>(table.entries.data());
+  const VF zero = hn::Zero(df), iso = hn::Set(df, ctx.isovalue), voxel = hn::Set(df, ctx.voxel_mm);
+  const VF d1 = hn::Set(df, ctx.das_d1_mm / ctx.voxel_mm), d2 = hn::Set(df, ctx.das_d2_mm / ctx.voxel_mm);
+  const VF material = hn::Set(df, ctx.das_material_mm), term = hn::Set(df, ctx.termination_depth_mm);
+  const bool skip = static_cast<bool>(ctx.skipper);
+  alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes], alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
+  alignas(64) std::int32_t cross_l[kMaxLanes], draw_l[kMaxLanes];
+
+  for (;;) {
+    // Scalar control for the lanes that finish, start, or stand at a macrocell's exit.
+    for (int l = 0; l < W; ++l)
+      if (s.ray[l] < 0 || s.done[l] || !(s.t[l] < s.t1[l]) || (skip && s.t[l] >= s.cell_end[l])) control.settle(l);
+    const MF busy = hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di))));
+    if (hn::AllFalse(df, busy)) break;
+    const std::size_t busy_count = hn::CountTrue(df, busy);
+    out->samples += static_cast<std::int64_t>(busy_count);
+    out->lane_steps += W;
+    out->busy_lane_steps += static_cast<std::int64_t>(busy_count);
+
+    const VF t = hn::Load(df, s.t), v = hn::Load(df, s.v);
+    const VF ox = hn::Load(df, s.ox), oy = hn::Load(df, s.oy), oz = hn::Load(df, s.oz);
+    const VF dx = hn::Load(df, s.dx), dy = hn::Load(df, s.dy), dz = hn::Load(df, s.dz);
+    // Eq. 8's derivative along the ray (per voxel length), eq. 9's step, the material cap,
+    // safe DAS's jump to an empty cell's exit.
+    const VF derivative = hn::Add(hn::Add(hn::Mul(hn::Load(df, s.gx), hn::Mul(dx, voxel)),
+                                          hn::Mul(hn::Load(df, s.gy), hn::Mul(dy, voxel))),
+                                  hn::Mul(hn::Load(df, s.gz), hn::Mul(dz, voxel)));
+    VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1, d2), voxel);
+    const VI entry = table_index(table, v);
+    const VI entry4 = hn::ShiftLeft<2>(entry);
+    const VF sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
+    step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material), step);
+    const VF jump = hn::Load(df, s.jump);
+    step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
+    // The next sample: its value and the gradient of the step after, fetched together.
+    const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
+    const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
+    const VF vn = grid.value<Signed>(grid.locate(pnx, pny, pnz));
+    const Gradient gn = grid.nearest_gradient(pnx, pny, pnz);
+    const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
+
+    if (!sc.first_hit) {
+      // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.
+      const MF plain = hn::AndNot(crossing, busy);
+      const VF len = hn::Sub(tn, t);
+      const VF tau_old = hn::Load(df, s.tau);
+      const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
+      hn::Store(hn::IfThenElse(plain, tau, tau_old), df, s.tau);
+      const MF opaque = hn::And(plain, hn::Ge(tau, term));
+      const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
+      hn::Store(hn::Or(hn::Load(di, s.done), opaque_i), di, s.done);
+      hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
+      const MF draw = hn::And(plain, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
+      if (!hn::AllFalse(df, draw)) {
+        hn::Store(sigma, df, sigma_l);
+        hn::Store(len, df, len_l);
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, draw)), di, draw_l);
+        for (int l = 0; l < W; ++l) alpha_l[l] = draw_l[l] ? control.piece_alpha(sigma_l[l], len_l[l]) : 0.0f;
+        VF cr, cg, cb;
+        entry_color(entries, entry4, &cr, &cg, &cb);
+        if (sc.shaded) {
+          const VF px = hn::Add(ox, hn::Mul(dx, t)), py = hn::Add(oy, hn::Mul(dy, t)), pz = hn::Add(oz, hn::Mul(dz, t));
+          shader.shade(grid.gradient(grid.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),
+                       hn::Load(df, s.vz), &cr, &cg, &cb);
+        }
+        composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
+      }
+    }
+    if (!hn::AllFalse(df, crossing)) {
+      hn::Store(tn, df, tn_l);
+      hn::Store(vn, df, vn_l);
+      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, crossing)), di, cross_l);
+      for (int l = 0; l < W; ++l)
+        if (cross_l[l]) control.cross(l, tn_l[l], vn_l[l]);
+    }
+    // Advance every busy lane (a finished das-iso lane is not read again).
+    hn::Store(hn::IfThenElse(busy, tn, t), df, s.t);
+    hn::Store(hn::IfThenElse(busy, vn, v), df, s.v);
+    hn::Store(hn::IfThenElse(busy, gn.x, hn::Load(df, s.gx)), df, s.gx);
+    hn::Store(hn::IfThenElse(busy, gn.y, hn::Load(df, s.gy)), df, s.gy);
+    hn::Store(hn::IfThenElse(busy, gn.z, hn::Load(df, s.gz)), df, s.gz);
+  }
+}
+
+void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
+  if (scene.is_signed) MarchDasT<true, std::int16_t>(scene, batch, out);
+  else MarchDasT<false, std::uint16_t>(scene, batch, out);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dasray::packet
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dasray::packet {
+
+HWY_EXPORT(MarchDas);
+
+void march_das(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
+  HWY_DYNAMIC_DISPATCH(MarchDas)(scene, batch, out);
+}
+
+}  // namespace dasray::packet
+#endif  // HWY_ONCE

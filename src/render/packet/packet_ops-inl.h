@@ -1,0 +1,256 @@
+// The packet core's vector pieces, shared by its marches and compiled once per Highway target
+// (the "-inl.h" include-guard idiom of Highway's foreach_target). Each piece performs the
+// scalar path's operations in its order (sampling.h, GradientTable, shading.h, march.h), so
+// with contraction off a lane gives the scalar result bit for bit.
+#if defined(DASRAY_PACKET_OPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef DASRAY_PACKET_OPS_INL_H_
+#undef DASRAY_PACKET_OPS_INL_H_
+#else
+#define DASRAY_PACKET_OPS_INL_H_
+#endif
+
+#include <cstdint>
+
+#include <hwy/highway.h>
+
+#include "packet_batch.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace dasray::packet {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using DU = hn::RebindToUnsigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+constexpr int kMaxLanes = 16;
+
+HWY_INLINE VF lerp(VF a, VF b, VF t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); }
+
+// The two 16-bit halves of 32-bit lanes as floats.
+template <bool Signed>
+HWY_INLINE void unpack(VI pair, VF* lo, VF* hi) {
+  const DF df;
+  const DI di;
+  if constexpr (Signed) {
+    *lo = hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(pair)));
+    *hi = hn::ConvertTo(df, hn::ShiftRight<16>(pair));
+  } else {
+    const DU du;
+    *lo = hn::ConvertTo(df, hn::And(pair, hn::Set(di, 0xffff)));
+    *hi = hn::ConvertTo(df, hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(du, pair))));
+  }
+}
+
+// A lane's trilinear cell: the lower corner's voxel index and the fractions.
+struct Cell {
+  VI index;
+  VF u, v, w;
+};
+
+struct Gradient {
+  VF x, y, z;
+};
+
+// The voxel grid, the gradient table beside it, and the addressing both share.
+class Grid {
+ public:
+  explicit Grid(const FixedScene& sc)
+      : voxels_(reinterpret_cast<const std::int32_t*>(sc.voxels)),
+        gradients_(reinterpret_cast<const std::int32_t*>(sc.gradients)) {
+    const DF df;
+    const DI di;
+    const int n[3] = {sc.nx, sc.ny, sc.nz};
+    int step[3];
+    for (int a = 0; a < 3; ++a) {
+      hi_[a] = hn::Set(df, static_cast<float>(n[a] - 1));
+      last_[a] = hn::Set(di, n[a] > 1 ? n[a] - 2 : 0);
+      step[a] = n[a] > 1 ? 1 : 0;
+      n_[a] = n[a];
+    }
+    stride_y_ = hn::Set(di, sc.nx);
+    stride_z_ = hn::Set(di, sc.nx * sc.ny);
+    vox_oy_ = hn::Set(di, 2 * step[1] * sc.nx);
+    vox_oz_ = hn::Set(di, 2 * step[2] * sc.nx * sc.ny);
+    grad_ox_ = hn::Set(di, 6 * step[0]);
+    grad_oy_ = hn::Set(di, 6 * step[1] * sc.nx);
+    grad_oz_ = hn::Set(di, 6 * step[2] * sc.nx * sc.ny);
+    grad_scale_ = hn::Set(df, sc.gradient_scale);
+  }
+
+  // detail::split on the three axes.
+  HWY_INLINE Cell locate(VF px, VF py, VF pz) const {
+    VI ix, iy, iz;
+    Cell c;
+    split(px, 0, &ix, &c.u);
+    split(py, 1, &iy, &c.v);
+    split(pz, 2, &iz, &c.w);
+    c.index = hn::Add(ix, hn::Add(hn::Mul(iy, stride_y_), hn::Mul(iz, stride_z_)));
+    return c;
+  }
+
+  // sample_trilinear: four 32-bit gathers, each a pair of x-neighbours, then seven lerps.
+  template <bool Signed>
+  HWY_INLINE VF value(const Cell& c) const {
+    const DI di;
+    const VI bytes = hn::ShiftLeft<1>(c.index);
+    VF a0, a1, b0, b1, c0, c1, d0, d1;
+    unpack<Signed>(hn::GatherOffset(di, voxels_, bytes), &a0, &a1);
+    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
+    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
+    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
+    return lerp(lerp(lerp(a0, a1, c.u), lerp(b0, b1, c.u), c.v), lerp(lerp(c0, c1, c.u), lerp(d0, d1, c.u), c.v),
+                c.w);
+  }
+
+  // GradientTable::trilinear: two gathers a corner ((g0, g1) and (g1, g2); the second starts
+  // 2 bytes in, so the last voxel's read ends inside the table), seven lerps a component.
+  HWY_INLINE Gradient gradient(const Cell& c) const {
+    const DI di;
+    const VI b = hn::Mul(c.index, hn::Set(di, 6));
+    const VI off[8] = {b,
+                       hn::Add(b, grad_ox_),
+                       hn::Add(b, grad_oy_),
+                       hn::Add(b, hn::Add(grad_ox_, grad_oy_)),
+                       hn::Add(b, grad_oz_),
+                       hn::Add(b, hn::Add(grad_ox_, grad_oz_)),
+                       hn::Add(b, hn::Add(grad_oy_, grad_oz_)),
+                       hn::Add(b, hn::Add(grad_ox_, hn::Add(grad_oy_, grad_oz_)))};
+    VF gx[8], gy[8], gz[8];
+    for (int k = 0; k < 8; ++k) {
+      VF unused;
+      unpack<true>(hn::GatherOffset(di, gradients_, off[k]), &gx[k], &gy[k]);
+      unpack<true>(hn::GatherOffset(di, gradients_, hn::Add(off[k], hn::Set(di, 2))), &unused, &gz[k]);
+    }
+    auto tri = [&](const VF* g) {
+      const VF c0 = lerp(lerp(g[0], g[1], c.u), lerp(g[2], g[3], c.u), c.v);
+      const VF c1 = lerp(lerp(g[4], g[5], c.u), lerp(g[6], g[7], c.u), c.v);
+      return hn::Mul(lerp(c0, c1, c.w), grad_scale_);
+    };
+    return {tri(gx), tri(gy), tri(gz)};
+  }
+
+  // GradientTable::nearest: the entry at the voxel nearest to p (clamped, +0.5, truncated).
+  HWY_INLINE Gradient nearest_gradient(VF px, VF py, VF pz) const {
+    const DF df;
+    const DI di;
+    const VF half = hn::Set(df, 0.5f);
+    auto round = [&](VF x, int a) { return hn::ConvertTo(di, hn::Add(hn::Min(hn::Max(x, hn::Zero(df)), hi_[a]), half)); };
+    const VI index = hn::Add(round(px, 0), hn::Add(hn::Mul(round(py, 1), stride_y_), hn::Mul(round(pz, 2), stride_z_)));
+    const VI b = hn::Mul(index, hn::Set(di, 6));
+    Gradient g;
+    VF unused;
+    unpack<true>(hn::GatherOffset(di, gradients_, b), &g.x, &g.y);
+    unpack<true>(hn::GatherOffset(di, gradients_, hn::Add(b, hn::Set(di, 2))), &unused, &g.z);
+    g.x = hn::Mul(g.x, grad_scale_);
+    g.y = hn::Mul(g.y, grad_scale_);
+    g.z = hn::Mul(g.z, grad_scale_);
+    return g;
+  }
+
+ private:
+  HWY_INLINE void split(VF x, int a, VI* cell, VF* frac) const {
+    const DF df;
+    const DI di;
+    x = hn::Min(hn::Max(x, hn::Zero(df)), hi_[a]);
+    const VI c = hn::Min(hn::ConvertTo(di, x), last_[a]);
+    *cell = c;
+    *frac = hn::Sub(x, hn::ConvertTo(df, c));
+  }
+
+  const std::int32_t* voxels_;
+  const std::int32_t* gradients_;
+  VF hi_[3];
+  VI last_[3];
+  int n_[3];
+  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_;
+  VF grad_scale_;
+};
+
+// shade(): two-sided Blinn-Phong with the headlight, the specular power from the pow table;
+// the colour stays unshaded where the gradient vanishes.
+class Shader {
+ public:
+  explicit Shader(const RayContext& ctx) : table_(ctx.specular_table) {
+    const DF df;
+    const DI di;
+    isx_ = hn::Set(df, ctx.inv_spacing2.x);
+    isy_ = hn::Set(df, ctx.inv_spacing2.y);
+    isz_ = hn::Set(df, ctx.inv_spacing2.z);
+    ambient_ = hn::Set(df, ctx.shading.ambient);
+    diffuse_ = hn::Set(df, ctx.shading.diffuse);
+    specular_ = hn::Set(df, ctx.shading.specular);
+    steps_ = hn::Set(df, float(RayContext::kSpecularSteps));
+    below_last_ = hn::Set(di, RayContext::kSpecularSteps - 1);
+    top_ = hn::Set(df, ctx.specular_table[RayContext::kSpecularSteps]);
+  }
+
+  HWY_INLINE void shade(const Gradient& g, VF vx, VF vy, VF vz, VF* r, VF* gr, VF* b) const {
+    const DF df;
+    const DI di;
+    const VF one = hn::Set(df, 1.0f);
+    const VF len2 = hn::Add(hn::Add(hn::Mul(hn::Mul(g.x, g.x), isx_), hn::Mul(hn::Mul(g.y, g.y), isy_)),
+                            hn::Mul(hn::Mul(g.z, g.z), isz_));
+    const MF lit = hn::Not(hn::Lt(len2, hn::Set(df, 1e-12f)));
+    const VF dot = hn::Add(hn::Add(hn::Mul(g.x, vx), hn::Mul(g.y, vy)), hn::Mul(g.z, vz));
+    const VF n_dot_l = hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(len2)), one);
+    const VF diffuse = hn::Add(ambient_, hn::Mul(diffuse_, n_dot_l));
+    const VF f = hn::Mul(n_dot_l, steps_);
+    const VI i = hn::ConvertTo(di, f);
+    const VI ic = hn::Min(i, below_last_);
+    const VF lo = hn::GatherIndex(df, table_, ic);
+    const VF hi = hn::GatherIndex(df, table_, hn::Add(ic, hn::Set(di, 1)));
+    const VF power = hn::IfThenElse(hn::RebindMask(df, hn::Gt(i, below_last_)), top_,
+                                    hn::Add(lo, hn::Mul(hn::Sub(hi, lo), hn::Sub(f, hn::ConvertTo(df, i)))));
+    const VF specular = hn::Mul(specular_, power);
+    auto channel = [&](VF c) { return hn::IfThenElse(lit, hn::Min(hn::Add(hn::Mul(c, diffuse), specular), one), c); };
+    *r = channel(*r);
+    *gr = channel(*gr);
+    *b = channel(*b);
+  }
+
+ private:
+  const float* table_;
+  VF isx_, isy_, isz_, ambient_, diffuse_, specular_, steps_, top_;
+  VI below_last_;
+};
+
+// The RGB of table entries (TfTable::entries, 4 floats each) at entry * 4.
+HWY_INLINE void entry_color(const float* entries, VI entry4, VF* r, VF* g, VF* b) {
+  const DF df;
+  const DI di;
+  *r = hn::GatherIndex(df, entries, entry4);
+  *g = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 1)));
+  *b = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 2)));
+}
+
+// TfTable::index: clamp to the table, round half up.
+HWY_INLINE VI table_index(const TfTable& table, VF value) {
+  const DF df;
+  const DI di;
+  VF x = hn::Mul(hn::Sub(value, hn::Set(df, table.value_lo)), hn::Set(df, table.scale));
+  x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, static_cast<float>(table.entries.size() - 1)));
+  return hn::ConvertTo(di, hn::Add(x, hn::Set(df, 0.5f)));
+}
+
+// composite_over() on the lanes of `draw`: C += (1 - A) a c, A += (1 - A) a.
+HWY_INLINE void composite(MF draw, VF alpha, VF cr, VF cg, VF cb, float* r, float* g, float* b, float* a) {
+  const DF df;
+  const VF acc_a = hn::Load(df, a);
+  const VF w = hn::Mul(hn::Sub(hn::Set(df, 1.0f), acc_a), alpha);
+  const VF r0 = hn::Load(df, r), g0 = hn::Load(df, g), b0 = hn::Load(df, b);
+  hn::Store(hn::IfThenElse(draw, hn::Add(r0, hn::Mul(w, cr)), r0), df, r);
+  hn::Store(hn::IfThenElse(draw, hn::Add(g0, hn::Mul(w, cg)), g0), df, g);
+  hn::Store(hn::IfThenElse(draw, hn::Add(b0, hn::Mul(w, cb)), b0), df, b);
+  hn::Store(hn::IfThenElse(draw, hn::Add(acc_a, w), acc_a), df, a);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dasray::packet
+HWY_AFTER_NAMESPACE();
+
+#endif  // DASRAY_PACKET_OPS_INL_H_
