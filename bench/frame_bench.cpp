@@ -53,7 +53,7 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Args: mode (0 fixed, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
+// Args: mode (0 fixed, 1 mip, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
 // SIMD (0: scalar; 1: the AVX2 trilinear run kernel, the per-ray path before the packet core;
 // 2: the packet core on the best target, AVX-512 where present; 3: the packet core on AVX2),
 // shading from the gradient table. The packet core runs only what it knows (the fixed mode);
@@ -101,7 +101,9 @@ void BM_Frame(benchmark::State& state) {
 
 BENCHMARK(BM_Frame)
     ->ArgNames({"mode", "step100", "skip", "threads", "size", "simd", "table"})
-    ->Args({3, 50, 1, 2, 512, 1, 1})   // DAS (safe), target <= 50 ms
+    ->Args({3, 50, 1, 2, 512, 2, 1})   // DAS (safe), packet core (best target)
+    ->Args({3, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({3, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
     ->Args({3, 50, 0, 2, 512, 1, 1})   // DAS, the paper's rule alone
     ->Args({3, 50, 0, 2, 512, 1, 0})   // DAS before issue 7: no skipping, shading per sample
     ->Args({0, 50, 1, 2, 512, 2, 1})   // fixed 0.5 + ESS + ERT, packet core (best target)
@@ -114,7 +116,11 @@ BENCHMARK(BM_Frame)
     ->Args({0, 50, 1, 2, 512, 0, 1})   // fixed 0.5 + ESS + ERT, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 0})   // ... and shading from central differences per sample
     ->Args({0, 50, 0, 2, 512, 0, 0})   // the baseline before issue 7: no ESS, scalar, no table
-    ->Args({4, 50, 1, 2, 512, 1, 1})   // das-iso, target <= 20 ms
+    ->Args({4, 50, 1, 2, 512, 2, 1})   // das-iso, packet core
+    ->Args({4, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({4, 50, 1, 2, 512, 1, 1})   // ... the per-ray path
+    ->Args({1, 50, 0, 2, 512, 2, 1})   // mip, packet core
+    ->Args({1, 50, 0, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({4, 50, 0, 2, 512, 1, 0})   // das-iso before issue 7
     ->Args({0, 50, 1, 1, 512, 2, 1})   // scaling: one thread
     ->Args({0, 50, 1, 2, 256, 2, 1})   // scaling: a quarter of the pixels

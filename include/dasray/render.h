@@ -145,12 +145,14 @@ void set_simd_kernels(bool enabled);
 bool simd_kernels_available();
 
 // The packet core (src/render/packet/): rays marched 8 (AVX2) or 16 (AVX-512) at a time in
-// SIMD lanes, chosen at run time through Google Highway. It renders what it knows -- the
-// fixed mode on 16-bit voxels, trilinear, shaded from the gradient table or unshaded, without
-// distance weights -- bit-identical to the scalar per-ray path, which renders everything else
-// and stays the reference. For tests and benchmarks: turn it off or on, limit it to one
-// target ("avx2", "avx512"; "auto" lifts the limit; false if unknown or absent), and ask
-// which target and width it runs ("AVX2" / "AVX3" / "none", 0 lanes when unavailable).
+// SIMD lanes, chosen at run time through Google Highway. It renders what it knows -- fixed,
+// mip, das and das-iso on 16-bit voxels, trilinear, shaded from the gradient table or
+// unshaded, without distance weights, DAS with the nearest step gradient -- bit-identical to
+// the scalar per-ray path, which renders everything else and stays the reference. For tests
+// and benchmarks: turn it off or on, limit it to one target ("avx2", "avx512"; "auto" lifts
+// the limit; false if unknown or absent), and ask which target and width it runs ("AVX2" /
+// "AVX3" / "none", 0 lanes when unavailable). DASRAY_PACKET=off|avx2|avx512|auto in the
+// environment sets the same for a whole process.
 void set_packet_core(bool enabled);
 bool packet_core_available();
 bool set_packet_target(const char* name);
