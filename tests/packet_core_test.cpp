@@ -134,19 +134,23 @@ TEST(PacketCore, PhantomMatchesScalarAndIsThreadCountIndependent) {
   if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
   const Volume v = make_shepp_logan(80);
   const TransferFunction tf = make_preset("ct-bone", v);
-  RenderParams p;
-  p.width = p.height = 96;
-  p.camera.azimuth_deg = 40;
-  p.threads = 1;
-  const RenderResult one = render(v, tf, p);
-  p.threads = 2;
-  const RenderResult two = render(v, tf, p);
-  EXPECT_EQ(one.image.pixels, two.image.pixels);
-  set_packet_core(false);
-  expect_same(two, render(v, tf, p), "phantom");
-  const double used = double(two.stats.packet_busy_lane_steps) / double(two.stats.packet_lane_steps);
-  EXPECT_GT(used, 0.5) << "lane utilisation";
-  std::printf("phantom: lane utilisation %.1f %%\n", 100 * used);
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das, RenderMode::das_iso, RenderMode::mip}) {
+    RenderParams p;
+    p.mode = mode;
+    p.width = p.height = 96;
+    p.camera.azimuth_deg = 40;
+    p.threads = 1;
+    set_packet_core(true);
+    const RenderResult one = render(v, tf, p);
+    p.threads = 2;
+    const RenderResult two = render(v, tf, p);
+    EXPECT_EQ(one.image.pixels, two.image.pixels) << "mode " << int(mode);
+    set_packet_core(false);
+    expect_same(two, render(v, tf, p), "phantom mode " + std::to_string(int(mode)));
+    const double used = double(two.stats.packet_busy_lane_steps) / double(two.stats.packet_lane_steps);
+    EXPECT_GT(used, 0.5) << "lane utilisation";
+    std::printf("phantom, mode %d: lane utilisation %.1f %%\n", int(mode), 100 * used);
+  }
 }
 
 TEST(PacketCore, FallsBackToScalarForWhatItDoesNotKnow) {
