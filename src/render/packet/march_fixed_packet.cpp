@@ -1,0 +1,290 @@
+// The fixed-step packet march (packet_batch.h), compiled once per SIMD target by Highway's
+// foreach_target and chosen at run time (HWY_DYNAMIC_DISPATCH). Compiled with
+// -ffp-contract=off and written in the scalar path's operation order (march.h, sampling.h,
+// shading.h, GradientTable::trilinear), so each lane computes what march_fixed computes for
+// its ray, bit for bit; tests/packet_core_test.cpp checks it on both widths.
+//
+// Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
+// each a pair of x-neighbours), classification (a gather from the table), optical depth; the
+// lanes whose sample is not transparent then gather colour and the 8 gradient corners, shade
+// and composite. The control that differs between rays -- entering, the macrocell walk,
+// finishing and taking the next ray -- runs per lane in scalar code, only for the lanes
+// that need it, which is once per macrocell crossed.
+#include <cmath>
+#include <cstring>
+
+#include "packet_batch.h"
+#include "../empty_space.h"
+
+// Packets pay off from AVX2 up; SSE4/SSSE3 machines keep the scalar path, and AVX3_DL adds
+// nothing this code uses over AVX3, so neither is compiled (a third of the build time).
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3_DL)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/packet/march_fixed_packet.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "render/packet/packet_ops-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace dasray::packet {
+namespace HWY_NAMESPACE {
+
+// One lane's ray and its progress. A lane with ray < 0 is idle; a lane whose k reached
+// cell_end needs its scalar control (cell walk, finish, refill) before the next step.
+struct LaneState {
+  alignas(64) int ray[kMaxLanes], k[kMaxLanes], n[kMaxLanes], cell_end[kMaxLanes], opaque[kMaxLanes];
+  alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
+  alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
+  alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
+  RayInverse inverse[kMaxLanes];  // for the cell walk, computed once a ray
+};
+
+// march_fixed's position(k): the sample of segment k at its offset within the (clipped) segment.
+inline float position(const LaneState& s, int l, float dt, int k) {
+  const float seg = s.t0[l] + static_cast<float>(k) * dt;
+  return seg + s.off[l] * min_of(dt, s.t1[l] - seg);
+}
+
+class Control {
+ public:
+  Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s)
+      : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip) {}
+
+  // Brings lane l to a sample it must take, finishing its ray and taking the tile's next
+  // ones as needed; leaves it idle when the tile has no ray left.
+  void settle(int l) {
+    LaneState& s = *s_;
+    const float dt = ctx_.step_mm;
+    for (;;) {
+      if (s.ray[l] < 0) {
+        if (next_ >= batch_.count) return idle(l);
+        load(l, next_++);
+        continue;
+      }
+      if (s.opaque[l] || s.k[l] >= s.n[l]) {
+        finish(l);
+        continue;
+      }
+      if (s.k[l] < s.cell_end[l]) return;
+      // march_fixed's cell walk, unchanged.
+      const IndexRay ray{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
+      const int k = s.k[l];
+      const CellVisit cell = visit_cell(ctx_.skipper, ray, s.inverse[l], position(s, l, dt, k));
+      const int exit_k = static_cast<int>(first_sample_at_or_after(cell.t_exit, s.t0[l], dt, s.off[l], s.n[l]));
+      if (cell.empty) {
+        s.k[l] = exit_k > k ? exit_k : k + 1;
+        continue;
+      }
+      s.cell_end[l] = exit_k > k ? exit_k : k + 1;
+      return;
+    }
+  }
+
+ private:
+  void load(int l, int i) {
+    LaneState& s = *s_;
+    s.ray[l] = i;
+    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
+    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
+    s.t0[l] = batch_.t0[i], s.t1[l] = batch_.t1[i], s.off[l] = batch_.offset[i];
+    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
+    s.inverse[l] = RayInverse(IndexRay{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}});
+    const float n = std::ceil((s.t1[l] - s.t0[l]) / ctx_.step_mm);
+    s.n[l] = n > 0 ? static_cast<int>(n) : 0;
+    s.k[l] = 0;
+    s.cell_end[l] = ctx_.skipper ? 0 : s.n[l];
+    s.opaque[l] = 0;
+    s.tau[l] = s.r[l] = s.g[l] = s.b[l] = s.a[l] = 0.0f;
+    if (mip_) s.tau[l] = -INFINITY;  // the running maximum
+  }
+  void finish(int l) {
+    LaneState& s = *s_;
+    const int i = s.ray[l];
+    if (mip_ && s.n[l] > 0) {  // march_mip's window
+      float intensity = (s.tau[l] - ctx_.mip_lo) * ctx_.mip_scale;
+      intensity = intensity < 0 ? 0 : (intensity > 1 ? 1 : intensity);
+      s.r[l] = s.g[l] = s.b[l] = s.a[l] = intensity;
+    }
+    out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l], out_->a[i] = s.a[l];
+    if (s.opaque[l]) ++out_->terminated_early;
+    s.ray[l] = -1;
+  }
+  void idle(int l) {
+    LaneState& s = *s_;
+    s.ray[l] = -1;
+    s.k[l] = 0;
+    s.cell_end[l] = -1;  // never busy
+    s.n[l] = 0;
+    s.opaque[l] = 0;
+    s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
+    s.t0[l] = s.t1[l] = s.off[l] = 0.0f;
+  }
+
+  const RayContext& ctx_;
+  const RayBatch& batch_;
+  BatchOut* out_;
+  LaneState* s_;
+  bool mip_;
+  int next_ = 0;
+};
+
+template <bool Signed, bool Mip>
+void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
+  const DF df;
+  const DI di;
+  const int W = static_cast<int>(hn::Lanes(df));
+  const RayContext& ctx = *sc.ctx;
+  const TfTable& table = *ctx.table;
+  LaneState s;
+  Control control(sc, batch, out, &s);
+  for (int l = 0; l < W; ++l) {
+    s.ray[l] = -1;
+    s.k[l] = 0;
+    s.cell_end[l] = 0;
+    s.opaque[l] = 0;
+  }
+  for (int i = 0; i < batch.count; ++i) {
+    out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
+    out->depth_mm[i] = INFINITY;
+  }
+
+  const Grid grid(sc);
+  const Shader shader(ctx);
+  const VF dt = hn::Set(df, ctx.step_mm), zero = hn::Zero(df);
+  const float* entries = reinterpret_cast<const float*>(table.entries.data());
+  const VF term = hn::Set(df, ctx.termination_depth_mm);
+  const bool shaded = sc.shaded;
+
+  for (;;) {
+    // Scalar control for the lanes that need it.
+    const VI k = hn::Load(di, s.k);
+    if (!hn::AllTrue(di, hn::Lt(k, hn::Load(di, s.cell_end)))) {
+      for (int l = 0; l < W; ++l)
+        if (s.ray[l] < 0 || s.k[l] >= s.cell_end[l]) control.settle(l);
+    }
+    const VI kk = hn::Load(di, s.k);
+    const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
+    if (hn::AllFalse(di, busy_i)) break;  // every lane idle: the tile is done
+    const MF busy = hn::RebindMask(df, busy_i);
+    const std::size_t busy_count = hn::CountTrue(df, busy);
+    out->samples += static_cast<std::int64_t>(busy_count);
+    out->lane_steps += W;
+    out->busy_lane_steps += static_cast<std::int64_t>(busy_count);
+
+    // Position of each lane's sample k (march_fixed's position and segment_length).
+    const VF seg = hn::Add(hn::Load(df, s.t0), hn::Mul(hn::ConvertTo(df, kk), dt));
+    const VF len = hn::Min(dt, hn::Sub(hn::Load(df, s.t1), seg));
+    const VF t = hn::Add(seg, hn::Mul(hn::Load(df, s.off), len));
+    const VF px = hn::Add(hn::Load(df, s.ox), hn::Mul(hn::Load(df, s.dx), t));
+    const VF py = hn::Add(hn::Load(df, s.oy), hn::Mul(hn::Load(df, s.dy), t));
+    const VF pz = hn::Add(hn::Load(df, s.oz), hn::Mul(hn::Load(df, s.dz), t));
+
+    const Cell cell = grid.locate(px, py, pz);
+    const VF value = grid.value<Signed>(cell);
+    if constexpr (Mip) {  // march_mip: the running maximum, nothing else
+      const VF v_max = hn::Load(df, s.tau);
+      hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
+      hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
+      continue;
+    }
+
+    // Classification and optical depth.
+    const VI entry = table_index(table, value);
+    const VI entry4 = hn::ShiftLeft<2>(entry);
+    const VF sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
+    const VF tau_old = hn::Load(df, s.tau);
+    const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
+    hn::Store(hn::IfThenElse(busy, tau, tau_old), df, s.tau);
+    const MF opaque = hn::And(busy, hn::Ge(tau, term));
+
+    const MF draw = hn::And(busy, hn::Gt(sigma, zero));
+    if (!hn::AllFalse(df, draw)) {
+      VF alpha = hn::GatherIndex(df, ctx.nominal_alpha.data(), entry);
+      const MF short_segment = hn::AndNot(hn::Eq(len, dt), draw);
+      if (!hn::AllFalse(df, short_segment)) {  // the clipped last segment: exp, per lane
+        alignas(64) float al[kMaxLanes], sg[kMaxLanes], ln[kMaxLanes];
+        alignas(64) std::int32_t is_short[kMaxLanes];
+        hn::Store(alpha, df, al);
+        hn::Store(sigma, df, sg);
+        hn::Store(len, df, ln);
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, short_segment)), di, is_short);
+        for (int l = 0; l < W; ++l)
+          if (is_short[l]) al[l] = 1.0f - std::exp(-sg[l] * ln[l] / ctx.voxel_mm);
+        alpha = hn::Load(df, al);
+      }
+      VF cr, cg, cb;
+      entry_color(entries, entry4, &cr, &cg, &cb);
+      if (shaded)
+        shader.shade(grid.gradient(cell), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz), &cr, &cg, &cb);
+      composite(draw, alpha, cr, cg, cb, s.r, s.g, s.b, s.a);
+    }
+    // Advance; a lane that turned opaque or ran out of samples goes to its control next step.
+    const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
+    hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
+    hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
+    hn::Store(hn::IfThenElse(hn::RebindMask(di, opaque), hn::Set(di, -1), hn::Load(di, s.cell_end)), di, s.cell_end);
+  }
+}
+
+void March(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
+  if (scene.mip) {
+    if (scene.is_signed) MarchT<true, true>(scene, batch, out);
+    else MarchT<false, true>(scene, batch, out);
+  } else {
+    if (scene.is_signed) MarchT<true, false>(scene, batch, out);
+    else MarchT<false, false>(scene, batch, out);
+  }
+}
+
+int LaneCount() { return static_cast<int>(hn::Lanes(DF())); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dasray::packet
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dasray::packet {
+
+HWY_EXPORT(March);
+HWY_EXPORT(LaneCount);
+
+namespace {
+// The targets worth a packet: narrower ones leave rendering to the scalar per-ray path.
+constexpr std::int64_t kPacketTargets = HWY_AVX2 | HWY_AVX3;
+
+std::int64_t best_packet_target() {
+  const std::int64_t t = hwy::SupportedTargets() & kPacketTargets;
+  return t & -t;  // lowest bit = best target
+}
+}  // namespace
+
+bool fixed_available() { return best_packet_target() != 0; }
+
+int lanes() { return fixed_available() ? HWY_DYNAMIC_DISPATCH(LaneCount)() : 0; }
+
+const char* target_name() {
+  const std::int64_t t = best_packet_target();
+  return t == HWY_AVX3 ? "AVX3" : (t == HWY_AVX2 ? "AVX2" : "none");
+}
+
+bool force_target(const char* name) {
+  if (std::strcmp(name, "auto") == 0) {
+    hwy::SetSupportedTargetsForTest(0);
+    return true;
+  }
+  const std::int64_t want = std::strcmp(name, "avx2") == 0 ? HWY_AVX2 : (std::strcmp(name, "avx512") == 0 ? HWY_AVX3 : 0);
+  hwy::SetSupportedTargetsForTest(0);
+  if (want == 0 || (hwy::SupportedTargets() & want) == 0) return false;
+  hwy::SetSupportedTargetsForTest(want | HWY_SCALAR);
+  return true;
+}
+
+void march(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
+  HWY_DYNAMIC_DISPATCH(March)(scene, batch, out);
+}
+
+}  // namespace dasray::packet
+#endif  // HWY_ONCE
