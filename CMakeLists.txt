@@ -127,7 +127,7 @@ find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
   file(GLOB dasray_mpi_sources CONFIGURE_DEPENDS apps/dasray-mpi/*.cpp)
   add_executable(dasray_mpi ${dasray_mpi_sources} apps/dasray/cmd_render.cpp apps/dasray/render_settings.cpp
-    apps/dasray/volume_source.cpp apps/dasray/view_presets.cpp)
+    apps/dasray/volume_source.cpp apps/dasray/view_presets.cpp apps/dasray/clinical_choice.cpp)
   target_include_directories(dasray_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray)
   set_target_properties(dasray_mpi PROPERTIES OUTPUT_NAME dasray-mpi)
   target_link_libraries(dasray_mpi PRIVATE dasray MPI::MPI_CXX CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)

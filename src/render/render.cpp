@@ -230,7 +230,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
         for (int py = by; py < std::min(by + 4, p.height); ++py)
           for (int px = bx; px < std::min(bx + 4, p.width); ++px) {
             const Ray world_ray = camera.ray(px, py);
-            const IndexRay ray = to_index(world_ray, geometry);
+            const IndexRay ray = to_index(world_ray, geometry, frame);
             double t_enter, t_exit;
             const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
             if (!intersect_box(index_ray, box, &t_enter, &t_exit) || !clip.narrow(ray, world_ray, &t_enter, &t_exit))
