@@ -1,4 +1,5 @@
 // dasray render: load or build a volume, render it, write a PNG, report counters and times.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "dasray/error.h"
 #include "dasray/image.h"
 #include "dasray/render.h"
+#include "render_request.h"
 #include "render_settings.h"
 #include "view_presets.h"
 #include "volume_source.h"
@@ -65,7 +67,8 @@ nlohmann::json stats_json(const RenderStats& s, double load_ms, const RenderOpti
   return j;
 }
 
-int run_render(RenderOptions& o) {
+// Turns the option strings into o.params (the checks CLI11 cannot express); throws argument.
+void prepare_params(RenderOptions& o) {
   const auto [width, height] = parse_size(o.size);
   RenderParams& p = o.params;
   p.width = width;
@@ -83,6 +86,12 @@ int run_render(RenderOptions& o) {
   if (!o.view.empty()) apply_view(o.view, p.camera);
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
+}
+
+int run_render(RenderOptions& o) {
+  prepare_params(o);
+  const RenderParams& p = o.params;
+  const int width = p.width, height = p.height;
 
   const auto load_start = std::chrono::steady_clock::now();
   const Volume volume = o.source.load();
@@ -103,11 +112,8 @@ int run_render(RenderOptions& o) {
   return 0;
 }
 
-}  // namespace
-
-void add_render_command(CLI::App& app, Action& action) {
-  auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
+// Every option of `dasray render` on `cmd`, stored in `o` (the command and the Python module).
+void add_render_options(CLI::App* cmd, RenderOptions* o) {
   o->source.add_options(*cmd);
   cmd->add_option("--mode", o->mode,
                   "fixed (Levoy compositing), mip, iso (first-hit isosurface), das (dynamic adaptive sampling), "
@@ -166,7 +172,37 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
+  add_render_options(cmd, o.get());
   cmd->callback([o, &action] { action = [o] { return run_render(*o); }; });
+}
+
+RenderRequest parse_render_request(std::vector<std::string> args) {
+  CLI::App app{"dasray render"};
+  RenderOptions o;
+  add_render_options(&app, &o);
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  app.parse(args);
+  prepare_params(o);
+  return {o.params, o.tf};
+}
+
+std::vector<RenderOptionInfo> render_option_infos() {
+  CLI::App app{"dasray render"};
+  RenderOptions o;
+  add_render_options(&app, &o);
+  std::vector<RenderOptionInfo> infos;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_lnames().empty()) continue;  // the positional input and --help's short form
+    infos.push_back({option->get_lnames().front(), option->get_expected_min() == 0, option->get_description()});
+  }
+  return infos;
 }
 
 }  // namespace dasray::cli

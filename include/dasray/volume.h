@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -67,14 +68,25 @@ template <> constexpr ScalarType scalar_type_of<float>() { return ScalarType::fl
 // Voxel (i, j, k) sits at world (patient LPS) position
 //   origin_mm + direction * ((i, j, k) * spacing_mm),
 // with `direction` orthonormal (identity unless a reader found direction cosines); x runs fastest.
-// The volume owns its voxels in native type; value_min/value_max are kept up to date by
-// update_range() (readers call it once after loading).
+// The volume owns its voxels in native type, or views memory owned elsewhere (wrap(), for the
+// Python bindings' numpy arrays); value_min/value_max are kept up to date by update_range()
+// (readers call it once after loading).
 class Volume {
  public:
   Volume() = default;
   // Allocates zeroed voxels after the memory guard (checked_volume_bytes) accepts the size.
   // Throws argument on non-positive, NaN or infinite spacing.
   Volume(Dims dims, ScalarType type, Vec3 spacing_mm = {1, 1, 1}, Vec3 origin_mm = {0, 0, 0});
+  // A volume over `voxels` (dims x type, x fastest) without copying them; `owner` keeps that
+  // memory alive for as long as this volume. Throws argument when the sizes disagree.
+  static Volume wrap(Dims dims, ScalarType type, std::span<std::byte> voxels, std::shared_ptr<void> owner,
+                     Vec3 spacing_mm = {1, 1, 1}, Vec3 origin_mm = {0, 0, 0});
+  // A copy always owns its voxels (render's enhance step edits its copy), even of a wrapped one.
+  Volume(const Volume& other);
+  Volume& operator=(const Volume& other);
+  Volume(Volume&&) noexcept = default;
+  Volume& operator=(Volume&&) noexcept = default;
+  bool wraps_external_memory() const { return external_ != nullptr; }
 
   Dims dims() const { return dims_; }
   ScalarType type() const { return type_; }
@@ -85,10 +97,12 @@ class Volume {
   const Mat3& direction() const { return direction_; }
   void set_direction(const Mat3& direction) { direction_ = direction; }
 
-  std::span<std::byte> bytes() { return bytes_; }
-  std::span<const std::byte> bytes() const { return bytes_; }
-  template <class T> T* data() { return reinterpret_cast<T*>(bytes_.data()); }
-  template <class T> const T* data() const { return reinterpret_cast<const T*>(bytes_.data()); }
+  std::span<std::byte> bytes() { return external_ ? external_bytes() : std::span<std::byte>(bytes_); }
+  std::span<const std::byte> bytes() const {
+    return external_ ? external_bytes() : std::span<const std::byte>(bytes_);
+  }
+  template <class T> T* data() { return reinterpret_cast<T*>(bytes().data()); }
+  template <class T> const T* data() const { return reinterpret_cast<const T*>(bytes().data()); }
 
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const {
     return static_cast<std::size_t>(i + dims_.x * (j + dims_.y * k));
@@ -108,7 +122,12 @@ class Volume {
   Vec3 spacing_mm_{1, 1, 1};
   Vec3 origin_mm_{0, 0, 0};
   Mat3 direction_{};
+  std::span<std::byte> external_bytes() const {
+    return {external_, static_cast<std::size_t>(dims_.voxel_count()) * scalar_size(type_)};
+  }
   std::vector<std::byte> bytes_;
+  std::byte* external_ = nullptr;  // wrap(): voxels owned by owner_, not by bytes_
+  std::shared_ptr<void> owner_;
   double value_min_ = 0, value_max_ = 0;
 };
 

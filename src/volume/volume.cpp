@@ -87,6 +87,45 @@ Volume::Volume(Dims dims, ScalarType type, Vec3 spacing_mm, Vec3 origin_mm)
   bytes_.resize(checked_volume_bytes(dims, type));
 }
 
+Volume Volume::wrap(Dims dims, ScalarType type, std::span<std::byte> voxels, std::shared_ptr<void> owner,
+                    Vec3 spacing_mm, Vec3 origin_mm) {
+  check_spacing(spacing_mm);
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0)
+    throw Error(ErrorKind::argument, "wrapped volume: every dimension must be positive");
+  std::size_t bytes = scalar_size(type);
+  for (std::int64_t d : {dims.x, dims.y, dims.z})
+    if (__builtin_mul_overflow(bytes, static_cast<std::size_t>(d), &bytes))
+      throw Error(ErrorKind::argument, "wrapped volume: byte size overflows");
+  if (bytes != voxels.size())
+    throw Error(ErrorKind::argument, "wrapped volume: " + std::to_string(voxels.size()) + " bytes, expected " +
+                                         std::to_string(bytes) + " for its dims and type");
+  Volume volume;
+  volume.dims_ = dims;
+  volume.type_ = type;
+  volume.spacing_mm_ = spacing_mm;
+  volume.origin_mm_ = origin_mm;
+  volume.external_ = voxels.data();
+  volume.owner_ = std::move(owner);
+  return volume;
+}
+
+Volume::Volume(const Volume& other)
+    : dims_(other.dims_),
+      type_(other.type_),
+      spacing_mm_(other.spacing_mm_),
+      origin_mm_(other.origin_mm_),
+      direction_(other.direction_),
+      value_min_(other.value_min_),
+      value_max_(other.value_max_) {
+  const std::span<const std::byte> source = other.bytes();
+  bytes_.assign(source.begin(), source.end());
+}
+
+Volume& Volume::operator=(const Volume& other) {
+  if (this != &other) *this = Volume(other);
+  return *this;
+}
+
 void Volume::set_spacing_mm(Vec3 spacing_mm) {
   check_spacing(spacing_mm);
   spacing_mm_ = spacing_mm;

@@ -1,0 +1,180 @@
+// dasray.render: `dasray render`'s options (parsed by the CLI's own definition), the volume's
+// cached gradient table and macrocell grid, the GIL released while the library renders, and
+// Ctrl-C turned into the library's cancel flag.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "bindings.h"
+#include "dasray/image.h"
+#include "dasray/render.h"
+#include "py_volume.h"
+#include "render_request.h"
+#include "render_settings.h"
+
+namespace dasray::python {
+namespace {
+
+struct Rendering {
+  ImageF image;  // premultiplied RGBA
+  std::vector<float> depth_mm;
+  RenderStats stats;
+  std::string mode, tf_name;
+  double step_voxels = 0;
+  Dims dims{};
+};
+
+bool needs_gradients(const RenderParams& p) {
+  const bool das = p.mode == RenderMode::das || p.mode == RenderMode::das_iso;
+  return das || (p.shading.enabled && p.shade_from_table && p.mode != RenderMode::mip);
+}
+
+// Runs `work` on a worker thread with the GIL released. The calling thread wakes every 20 ms
+// to let Python handle signals; when a handler raises (Ctrl-C: KeyboardInterrupt) it sets
+// `cancel`, which the library reads once per tile, waits for the worker and rethrows.
+template <class Work>
+void run_interruptible(Work&& work, std::atomic<bool>& cancel) {
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false, interrupted = false;
+  std::exception_ptr error;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock lock(mutex);
+    while (!done) {
+      if (finished.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) break;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) interrupted = true;
+      }
+      lock.lock();
+      if (interrupted) {
+        cancel = true;
+        finished.wait(lock, [&] { return done; });
+      }
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
+}
+
+Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std::string> args,
+                        std::optional<TransferFunction> tf) {
+  cli::RenderRequest request = cli::parse_render_request(std::move(args));
+  RenderParams& params = request.params;
+  if (params.crop) params.crop = volume->to_storage(*params.crop);
+  std::atomic<bool> cancel{false};
+  params.cancel = &cancel;
+  Rendering out;
+  run_interruptible(
+      [&] {
+        const PyVolume::Prepared prepared = volume->prepare(
+            needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip);
+        const TransferFunction chosen = tf ? *tf : cli::choose_transfer_function(request.tf, *prepared.volume);
+        RenderResult result = render(*prepared.volume, chosen, params, prepared.gradients.get(), prepared.cells.get());
+        out.image = std::move(result.image);
+        out.depth_mm = std::move(result.depth_mm);
+        out.stats = result.stats;
+        out.tf_name = chosen.name();
+        out.dims = prepared.volume->dims();
+      },
+      cancel);
+  out.mode = cli::render_mode_name(params.mode);
+  out.step_voxels = params.step_voxels;
+  if (volume->swapped()) out.dims = {out.dims.z, out.dims.y, out.dims.x};
+  return out;
+}
+
+// Straight (not premultiplied) 8-bit RGBA, as PIL and matplotlib expect.
+py::array_t<std::uint8_t> straight_rgba8(const ImageF& image) {
+  py::array_t<std::uint8_t> out({image.height, image.width, 4});
+  std::uint8_t* q = out.mutable_data();
+  const std::size_t n = std::size_t(image.width) * image.height;
+  const auto to8 = [](float v) {
+    v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
+    return static_cast<std::uint8_t>(std::lround(v * 255.0f));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = &image.pixels[4 * i];
+    const float a = p[3];
+    for (int c = 0; c < 3; ++c) q[4 * i + c] = a > 0 ? to8(p[c] / a) : 0;
+    q[4 * i + 3] = to8(a);
+  }
+  return out;
+}
+
+py::array_t<std::uint8_t> rgb8(const ImageF& image) {
+  const Image8 rgb = to_rgb8(image);
+  py::array_t<std::uint8_t> out({rgb.height, rgb.width, 3});
+  std::copy(rgb.pixels.begin(), rgb.pixels.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<float> premultiplied(const ImageF& image) {
+  py::array_t<float> out({image.height, image.width, 4});
+  std::copy(image.pixels.begin(), image.pixels.end(), out.mutable_data());
+  return out;
+}
+
+py::object depth(const Rendering& r) {
+  if (r.depth_mm.empty()) return py::none();
+  py::array_t<float> out({r.image.height, r.image.width});
+  std::copy(r.depth_mm.begin(), r.depth_mm.end(), out.mutable_data());
+  return out;
+}
+
+// The keys of `dasray render --json` (load is 0 and output None: nothing was read or written).
+py::dict stats_dict(const Rendering& r) {
+  nlohmann::json j = cli::render_counters_json(r.stats);
+  j["mode"] = r.mode;
+  j["step"] = r.step_voxels;
+  j["transfer_function"] = r.tf_name;
+  j["dims"] = {r.dims.x, r.dims.y, r.dims.z};
+  j["output"] = nullptr;
+  j["times_ms"] = cli::stage_times_json(r.stats.times);
+  j["times_ms"]["load"] = 0.0;
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+}  // namespace
+
+void bind_render(py::module_& m) {
+  py::class_<Rendering>(m, "Rendering")
+      .def_property_readonly("rgba", [](const Rendering& r) { return straight_rgba8(r.image); })
+      .def_property_readonly("rgb", [](const Rendering& r) { return rgb8(r.image); })
+      .def_property_readonly("premultiplied", [](const Rendering& r) { return premultiplied(r.image); })
+      .def_property_readonly("depth", &depth)
+      .def_property_readonly("stats", &stats_dict)
+      .def_property_readonly("width", [](const Rendering& r) { return r.image.width; })
+      .def_property_readonly("height", [](const Rendering& r) { return r.image.height; });
+  m.def("_render", &render_volume, py::arg("volume"), py::arg("args"), py::arg("tf") = py::none());
+  m.def("_render_options", [] {
+    py::list out;
+    for (const cli::RenderOptionInfo& info : cli::render_option_infos())
+      out.append(py::make_tuple(info.name, info.is_flag, info.description));
+    return out;
+  });
+}
+
+}  // namespace dasray::python
