@@ -186,6 +186,10 @@ def _tf_repr(self):
 
 Volume.from_nibabel = staticmethod(_from_nibabel)
 Volume.__repr__ = _volume_repr
+# The library fills a depth per pixel only where the mode finds a surface.
+_all_depth = Rendering.depth.fget
+Rendering.depth = property(lambda self: _all_depth(self) if self.stats["mode"] in ("iso", "das-iso") else None,
+                           doc="H x W float32 mm from the eye to the surface (iso, das-iso; +inf on a miss), else None")
 Rendering._repr_png_ = lambda self: _png_bytes(_np.ascontiguousarray(self.rgb))
 Rendering.save = _rendering_save
 Rendering.__repr__ = _rendering_repr

@@ -15,7 +15,7 @@ def test_missing_file_is_os_error(tmp_path, cli):
 
 def test_malformed_file_is_os_error(tmp_path):
     bad = tmp_path / "bad.nrrd"
-    bad.write_text("NRRD0004\ntype: short\ndimension: 2\nsizes: 4 4\nencoding: raw\n\n")
+    bad.write_bytes(b"NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n" + bytes(10))
     with pytest.raises(OSError, match="bad.nrrd"):
         dasray.read(bad)
 
@@ -40,7 +40,7 @@ def test_memory_guard_is_memory_error(tmp_path):
 
 def test_bad_render_arguments_are_value_errors():
     vol = dasray.phantom("sphere", 8)
-    with pytest.raises(ValueError, match="--view 'sideways'"):
+    with pytest.raises(ValueError, match="--view: sideways not in"):
         dasray.render(vol, view="sideways")
     with pytest.raises(ValueError, match="--preset|preset"):
         dasray.render(vol, preset="ct-nothing")

@@ -16,6 +16,10 @@ HEAD_CT = SHARED_DATA / "ct_head_invesalius_0051" / "ct0051.nhdr"
 def environment():
     env = dict(os.environ)
     env["MPLBACKEND"] = "Agg"
+    # absolute, since the notebook's kernel starts in the notebook's folder
+    import dasray
+    env["PYTHONPATH"] = os.pathsep.join([str(pathlib.Path(dasray.__file__).resolve().parents[1])] +
+                                        [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
     return env
 
 

@@ -28,7 +28,8 @@ CASES = [
 @pytest.mark.parametrize("keywords,flags", CASES)
 def test_phantom_render_equals_cli_png(cli, tmp_path, keywords, flags):
     out = tmp_path / "cli.png"
-    result = cli("render", "--phantom", "shepp-logan", "--phantom-size", 64, "--size", "72x64", *flags, "-o", out)
+    size = [] if "size" in keywords else ["--size", "72x64"]
+    result = cli("render", "--phantom", "shepp-logan", "--phantom-size", 64, *size, *flags, "-o", out)
     assert result.returncode == 0, result.stderr
     options = {"size": (72, 64), **keywords}
     rendering = dasray.render(dasray.phantom("shepp-logan", 64), **options)
