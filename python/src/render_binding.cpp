@@ -1,17 +1,17 @@
 // dasray.render: `dasray render`'s options (parsed by the CLI's own definition), the volume's
 // cached gradient table and macrocell grid, the GIL released while the library renders, and
 // Ctrl-C turned into the library's cancel flag.
+#include <signal.h>
+
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
+
 #include <atomic>
-#include <chrono>
-#include <condition_variable>
 #include <cmath>
 #include <exception>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "bindings.h"
 #include "dasray/image.h"
@@ -37,45 +37,59 @@ bool needs_gradients(const RenderParams& p) {
   return das || (p.shading.enabled && p.shade_from_table && p.mode != RenderMode::mip);
 }
 
-// Runs `work` on a worker thread with the GIL released. The calling thread wakes every 20 ms
-// to let Python handle signals; when a handler raises (Ctrl-C: KeyboardInterrupt) it sets
-// `cancel`, which the library reads once per tile, waits for the worker and rethrows.
+// Ctrl-C while the library renders: Python's own SIGINT handler only records the signal (the
+// interpreter acts on it when it next runs bytecode), so during a render on the main thread a
+// handler of ours also sets the library's cancel flag, read once per tile, and then calls
+// Python's, whose KeyboardInterrupt PyErr_CheckSignals raises once the render has returned.
+// Only the main thread receives Python's signals; other threads render without it.
+std::atomic<std::atomic<bool>*> g_cancel{nullptr};
+struct sigaction g_python_sigint {};
+
+extern "C" void cancel_on_sigint(int signal_number) {
+  const auto previous = g_python_sigint.sa_handler;
+  if (previous == SIG_IGN) return;
+  if (std::atomic<bool>* cancel = g_cancel.load()) cancel->store(true);
+  if (previous == SIG_DFL) {
+    sigaction(signal_number, &g_python_sigint, nullptr);
+    raise(signal_number);
+  } else if ((g_python_sigint.sa_flags & SA_SIGINFO) == 0) {
+    previous(signal_number);
+  }
+}
+
+bool on_main_thread() {
+  static const unsigned long main_ident =
+      py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  return PyThread_get_thread_ident() == main_ident;
+}
+
+// Runs `work` with the GIL released (on this thread: no hand-over to wait for), turning
+// Ctrl-C into `cancel` on the main thread, then raises what Python's handler raised.
 template <class Work>
 void run_interruptible(Work&& work, std::atomic<bool>& cancel) {
-  std::mutex mutex;
-  std::condition_variable finished;
-  bool done = false, interrupted = false;
+  const bool main = on_main_thread();
+  if (main) {
+    sigaction(SIGINT, nullptr, &g_python_sigint);
+    struct sigaction ours {};
+    ours.sa_handler = cancel_on_sigint;
+    sigemptyset(&ours.sa_mask);
+    g_cancel = &cancel;
+    sigaction(SIGINT, &ours, nullptr);
+  }
   std::exception_ptr error;
   {
     py::gil_scoped_release release;
-    std::thread worker([&] {
-      try {
-        work();
-      } catch (...) {
-        error = std::current_exception();
-      }
-      std::lock_guard lock(mutex);
-      done = true;
-      finished.notify_one();
-    });
-    std::unique_lock lock(mutex);
-    while (!done) {
-      if (finished.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) break;
-      lock.unlock();
-      {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) interrupted = true;
-      }
-      lock.lock();
-      if (interrupted) {
-        cancel = true;
-        finished.wait(lock, [&] { return done; });
-      }
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
     }
-    lock.unlock();
-    worker.join();
   }
-  if (interrupted) throw py::error_already_set();
+  if (main) {
+    sigaction(SIGINT, &g_python_sigint, nullptr);
+    g_cancel = nullptr;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
   if (error) std::rethrow_exception(error);
 }
 

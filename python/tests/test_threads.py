@@ -17,9 +17,33 @@ def head():
     return vol
 
 
+def test_python_runs_while_a_render_holds_no_gil(head):
+    """Load-independent proof that the GIL is released: bytecode runs in another thread."""
+    done = threading.Event()
+    count = [0]
+
+    def spin():
+        while not done.is_set():
+            count[0] += 1
+
+    spinner = threading.Thread(target=spin)
+    spinner.start()
+    time.sleep(0.05)
+    before = count[0]
+    dasray.render(head, mode="das", size=(256, 256), threads=1, step=0.25)
+    during = count[0] - before
+    done.set()
+    spinner.join()
+    assert during > 1000, f"the other thread ran {during} loop iterations during the render"
+
+
 def test_two_threads_render_at_once(head):
-    if (os.cpu_count() or 1) < 2:
+    cores = os.cpu_count() or 1
+    if cores < 2:
         pytest.skip("needs two cores")
+    if os.getloadavg()[0] > cores - 1:
+        pytest.skip(f"load average {os.getloadavg()[0]:.1f} on {cores} cores: no free core to overlap on "
+                    "(the GIL test above still ran)")
     options = dict(mode="das", size=(256, 256), threads=1, step=0.25)
 
     def one():
