@@ -1,4 +1,5 @@
 """The GIL is released while rendering, and Ctrl-C stops a long render."""
+import hashlib
 import os
 import signal
 import threading
@@ -37,32 +38,38 @@ def test_python_runs_while_a_render_holds_no_gil(head):
     assert during > 1000, f"the other thread ran {during} loop iterations during the render"
 
 
-def test_two_threads_render_at_once(head):
-    cores = os.cpu_count() or 1
-    if cores < 2:
-        pytest.skip("needs two cores")
-    if os.getloadavg()[0] > cores - 1:
-        pytest.skip(f"load average {os.getloadavg()[0]:.1f} on {cores} cores: no free core to overlap on "
-                    "(the GIL test above still ran)")
-    options = dict(mode="das", size=(256, 256), threads=1, step=0.25)
-
-    def one():
-        dasray.render(head, **options)
-
-    walls = []
-    for _ in range(3):  # best of three on a shared machine
+def pair_ratio(work, tries=3):
+    """Best of `tries`: wall time of `work` in two threads at once over one call's wall time."""
+    ratios = []
+    for _ in range(tries):
         start = time.perf_counter()
-        one()
+        work()
         single = time.perf_counter() - start
-        threads = [threading.Thread(target=one) for _ in range(2)]
+        threads = [threading.Thread(target=work) for _ in range(2)]
         start = time.perf_counter()
         for t in threads:
             t.start()
         for t in threads:
             t.join()
-        walls.append((time.perf_counter() - start) / single)
+        ratios.append((time.perf_counter() - start) / single)
+    return min(ratios)
+
+
+def test_two_threads_render_at_once(head):
+    cores = os.cpu_count() or 1
+    if cores < 2:
+        pytest.skip("needs two cores")
+    # Control: hashlib releases the GIL too; if two of its hashes do not overlap either, this
+    # (shared) machine has no second core free right now, and the timing says nothing.
+    data = b"x" * (32 << 20)
+    control = pair_ratio(lambda: hashlib.sha256(data).digest())
+    if control > 1.6:
+        pytest.skip(f"two GIL-free hashlib calls took {control:.2f}x one: no free core to overlap on "
+                    "(the GIL test above still ran)")
+    options = dict(mode="das", size=(256, 256), threads=1, step=0.25)
+    ratio = pair_ratio(lambda: dasray.render(head, **options))
     # Serialised by the GIL the pair would take 2x; overlapped it takes ~1x on two free cores.
-    assert min(walls) < 1.6, f"two renders took {min(walls):.2f}x one render's wall time"
+    assert ratio < 1.6, f"two renders took {ratio:.2f}x one render's wall time (hashlib: {control:.2f}x)"
 
 
 def test_keyboard_interrupt_stops_a_long_render(head):
