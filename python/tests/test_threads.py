@@ -67,7 +67,7 @@ def test_two_threads_render_at_once(head):
         pytest.skip(f"two GIL-free hashlib calls took {control:.2f}x one: no free core to overlap on "
                     "(the GIL test above still ran)")
     options = dict(mode="das", size=(256, 256), threads=1, step=0.25)
-    ratio = pair_ratio(lambda: dasray.render(head, **options))
+    ratio = pair_ratio(lambda: dasray.render(head, **options), tries=5)
     # Serialised by the GIL the pair would take 2x; overlapped it takes ~1x on two free cores.
     assert ratio < 1.6, f"two renders took {ratio:.2f}x one render's wall time (hashlib: {control:.2f}x)"
 
