@@ -1,8 +1,10 @@
 // dasray render: load or build a volume, render it, write a PNG, report counters and times.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "dasray/smooth.h"
 #include "dasray/render.h"
 #include "render_job.h"
+#include "render_request.h"
 #include "render_settings.h"
 #include "view_presets.h"
 #include "volume_source.h"
@@ -35,8 +38,6 @@ struct RenderOptions {
   std::string distance = "none";
   TransferChoice tf;
   std::string presets_file;  // --presets-file: a Slicer presets.xml for --preset
-  const CLI::Option* mode_option = nullptr;
-  const CLI::Option* filter_option = nullptr;
   std::string size = "512x512";
   std::string output = "dasray.png";
   std::string float_output;
@@ -49,6 +50,7 @@ struct RenderOptions {
   bool strict = false;          // --strict: an empty image exits 1
   double smooth_gradients_mm = 0;  // --smooth-gradients SIGMA: shade from a Gaussian-smoothed field
   bool angles_given = false;    // --azimuth, --elevation or --view given: keep the user's view
+  bool mode_given = false, filter_given = false;  // --mode / --filter given: they beat a preset's
   RenderParams params;
 };
 
@@ -94,7 +96,15 @@ void check_output_path(const std::string& path, const std::string& what) {
     throw Error(ErrorKind::io, "cannot write " + path + ": folder '" + parent.string() + "' does not exist");
 }
 
-int run_render(RenderOptions& o, const RenderRunner& runner) {
+// Which choices the user made on the command line, so the defaults leave them alone.
+void note_what_was_given(const CLI::App& cmd, RenderOptions* o) {
+  o->angles_given = cmd.count("--azimuth") + cmd.count("--elevation") + cmd.count("--view") > 0;
+  o->mode_given = cmd.count("--mode") > 0;
+  o->filter_given = cmd.count("--filter") > 0;
+}
+
+// Turns the option strings into o.params (the checks CLI11 cannot express); throws argument.
+void prepare_params(RenderOptions& o) {
   const auto [width, height] = parse_size(o.size);
   RenderParams& p = o.params;
   p.width = width;
@@ -112,8 +122,71 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
   if (!o.view.empty()) apply_view(o.view, p.camera);
   if (!o.crop.empty()) p.crop = parse_crop(o.crop);
   if (!o.clip.empty()) p.clip = parse_clip(o.clip);
-  if (runner) return runner(RenderJob{o.source, o.tf, p, o.mode, o.output, o.float_output, o.json});
+}
 
+// What `dasray render` decides once the volume is known: a clinical preset's shading and blend
+// mode, the first-picture defaults, the view of a thin scan, framing to the content, smoothed
+// gradients. Shared with the Python module, so both make the same picture of the same options.
+RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const Volume& volume,
+                             const MedicalInfo* medical, const std::function<void(const std::string&)>& note) {
+  RenderDecision d;
+  d.params = start;
+  RenderParams& p = d.params;
+  const int width = p.width, height = p.height;
+  if (const std::string guess = o.source.orientation_guess(); !guess.empty())
+    note(guess + " (set it with --orientation CODE or --flip x|y|z)");
+  // A Slicer-style preset (built-in clinical or --presets-file) brings its shading and blend mode.
+  const std::optional<VolumeProperty> property = o.tf.tf_file.empty() && o.tf.window <= 0
+                                                     ? find_volume_property(o.tf.preset, o.presets_file)
+                                                     : std::nullopt;
+  if (property) {
+    apply_volume_property(*property, o.mode_given, o.filter_given, o.no_shading, &p);
+    o.mode = render_mode_name(p.mode);  // what the report prints
+  }
+  TransferFunction& tf = d.tf;
+  if (property) {
+    tf = property->tf;
+  } else if (o.tf.tf_file.empty() && o.tf.window <= 0 && o.tf.preset.empty()) {
+    const FirstPicture first = choose_first_picture(volume, medical, p.mode);
+    tf = first.tf;
+    if (std::isnan(p.isovalue) && !p.enhance) p.isovalue = first.isovalue;
+    note(first.reason);
+  } else {
+    tf = choose_transfer_function(o.tf, volume);
+  }
+  if (std::string why; !o.no_shading && too_few_slices_to_shade(volume, &why)) {
+    p.shading.enabled = false;
+    note(why);
+  }
+  if (!o.angles_given) {
+    std::string why;
+    p.camera = default_view_for_shape(volume, p.camera, &why);
+    if (!why.empty()) note(why);
+  }
+  if (o.fit == "content" && !p.enhance) {
+    d.cells = std::make_shared<MacrocellGrid>(volume);
+    const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
+    std::vector<Vec3> points;
+    const std::optional<Box> visible = visible_index_box(volume, *d.cells, tf, p.mode, iso, p.crop, &points);
+    p.camera = visible ? fit_camera_to_points(p.camera, volume, points, width, height)
+                       : fit_camera_to_box(p.camera, volume, crop_index_box(volume, p.crop), width, height);
+  } else if (p.crop) {
+    // --fit box with a crop: the crop box's bounding sphere, so the kept part is centred.
+    const Box b = crop_index_box(volume, p.crop);
+    const Vec3 half = mul((b.hi - b.lo) * 0.5, volume.spacing_mm());
+    if (b.hi.x > b.lo.x && b.hi.y > b.lo.y && b.hi.z > b.lo.z) {
+      p.camera.fit_center_mm = volume.origin_mm() + volume.direction() * mul((b.lo + b.hi) * 0.5, volume.spacing_mm());
+      p.camera.fit_radius_mm = length(half);
+    }
+  }
+  if (o.smooth_gradients_mm > 0)
+    d.smooth_gradients = std::make_shared<GradientTable>(gaussian_smoothed(volume, o.smooth_gradients_mm));
+  return d;
+}
+
+int run_render(RenderOptions& o, const RenderRunner& runner) {
+  prepare_params(o);
+  if (runner) return runner(RenderJob{o.source, o.tf, o.params, o.mode, o.output, o.float_output, o.json});
   // What the defaults chose: one line each on stderr, or with --json the "notes" array (so
   // that stdout and stderr merged still parse).
   std::vector<std::string> notes;
@@ -131,57 +204,10 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
   const Volume volume = o.source.load(&medical);
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  if (const std::string guess = o.source.orientation_guess(); !guess.empty())
-    note(guess + " (set it with --orientation CODE or --flip x|y|z)");
-  // A Slicer-style preset (built-in clinical or --presets-file) brings its shading and blend mode.
-  const std::optional<VolumeProperty> property = o.tf.tf_file.empty() && o.tf.window <= 0
-                                                     ? find_volume_property(o.tf.preset, o.presets_file)
-                                                     : std::nullopt;
-  if (property) {
-    apply_volume_property(*property, o.mode_option->count() > 0, o.filter_option->count() > 0, o.no_shading, &p);
-    o.mode = render_mode_name(p.mode);  // what the report prints
-  }
-  TransferFunction tf;
-  if (property) {
-    tf = property->tf;
-  } else if (o.tf.tf_file.empty() && o.tf.window <= 0 && o.tf.preset.empty()) {
-    const FirstPicture first = choose_first_picture(volume, &medical, p.mode);
-    tf = first.tf;
-    if (std::isnan(p.isovalue) && !p.enhance) p.isovalue = first.isovalue;
-    note(first.reason);
-  } else {
-    tf = choose_transfer_function(o.tf, volume);
-  }
-  if (std::string why; !o.no_shading && too_few_slices_to_shade(volume, &why)) {
-    p.shading.enabled = false;
-    note(why);
-  }
-  if (!o.angles_given) {
-    std::string why;
-    p.camera = default_view_for_shape(volume, p.camera, &why);
-    if (!why.empty()) note(why);
-  }
-  MacrocellGrid cells;
-  if (o.fit == "content" && !p.enhance) {
-    cells = MacrocellGrid(volume);
-    const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
-    std::vector<Vec3> points;
-    const std::optional<Box> visible = visible_index_box(volume, cells, tf, p.mode, iso, p.crop, &points);
-    p.camera = visible ? fit_camera_to_points(p.camera, volume, points, width, height)
-                       : fit_camera_to_box(p.camera, volume, crop_index_box(volume, p.crop), width, height);
-  } else if (p.crop) {
-    // --fit box with a crop: the crop box's bounding sphere, so the kept part is centred.
-    const Box b = crop_index_box(volume, p.crop);
-    const Vec3 half = mul((b.hi - b.lo) * 0.5, volume.spacing_mm());
-    if (b.hi.x > b.lo.x && b.hi.y > b.lo.y && b.hi.z > b.lo.z) {
-      p.camera.fit_center_mm = volume.origin_mm() + volume.direction() * mul((b.lo + b.hi) * 0.5, volume.spacing_mm());
-      p.camera.fit_radius_mm = length(half);
-    }
-  }
-  GradientTable smooth_table;
-  if (o.smooth_gradients_mm > 0) smooth_table = GradientTable(gaussian_smoothed(volume, o.smooth_gradients_mm));
-  const RenderResult result =
-      render(volume, tf, p, smooth_table.empty() ? nullptr : &smooth_table, cells.empty() ? nullptr : &cells);
+  const RenderDecision d = decide_render(o, o.params, volume, &medical, note);
+  const TransferFunction& tf = d.tf;
+  const RenderParams& p = d.params;
+  const RenderResult result = render(volume, tf, p, d.smooth_gradients.get(), d.cells.get());
   const bool empty = image_is_empty(result.image);
   if (empty)
     std::fprintf(stderr, "dasray: warning: the image is empty: %s%s\n",
@@ -196,22 +222,17 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
     j["empty"] = empty;
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("%s -> %s (%dx%d, %s, %s)\n", o.source.describe().c_str(), o.output.c_str(), width, height,
+    std::printf("%s -> %s (%dx%d, %s, %s)\n", o.source.describe().c_str(), o.output.c_str(), p.width, p.height,
                 o.mode.c_str(), tf.name().c_str());
     print_stats(result.stats, load_ms);
   }
   return empty && o.strict ? 1 : 0;
 }
 
-}  // namespace
-
-void add_render_command(CLI::App& app, Action& action) { add_render_command(app, action, RenderRunner{}); }
-
-void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
-  auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
+// Every option of `dasray render` on `cmd`, stored in `o` (the command and the Python module).
+void add_render_options(CLI::App* cmd, RenderOptions* o) {
   o->source.add_options(*cmd);
-  o->mode_option = cmd->add_option("--mode", o->mode,
+  cmd->add_option("--mode", o->mode,
                   "fixed (Levoy compositing), mip, iso (first-hit isosurface), das (dynamic adaptive sampling), "
                   "das-iso (first DAS crossing), minip / aip (minimum / average intensity, grey with --window/--level)")
       ->check(CLI::IsMember(render_mode_names()));
@@ -237,7 +258,7 @@ void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
       ->check(CLI::Range(0, 64));
   cmd->add_option("--step-gradient", o->step_gradient, "DAS step gradient: nearest (the paper) or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}));
-  o->filter_option = cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
+  cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
       ->check(CLI::IsMember({"trilinear", "nearest"}));
   cmd->add_option("--preset", o->tf.preset,
                   "ct-bone, ct-soft, ct-angio, ct-lung (HU); mr-default, mr-mip, gray, gray-mip (foreground "
@@ -282,10 +303,49 @@ void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
   cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) { add_render_command(app, action, RenderRunner{}); }
+
+void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
+  add_render_options(cmd, o.get());
   cmd->callback([o, cmd, &action, runner] {
-    o->angles_given = cmd->count("--azimuth") + cmd->count("--elevation") + cmd->count("--view") > 0;
+    note_what_was_given(*cmd, o.get());
     action = [o, runner] { return run_render(*o, runner); };
   });
+}
+
+RenderRequest parse_render_request(std::vector<std::string> args) {
+  CLI::App app{"dasray render"};
+  auto o = std::make_shared<RenderOptions>();
+  add_render_options(&app, o.get());
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  app.parse(args);
+  note_what_was_given(app, o.get());
+  prepare_params(*o);
+  auto decide = [o](const RenderParams& start, const Volume& volume, const MedicalInfo* medical,
+                    std::vector<std::string>* notes) {
+    return decide_render(*o, start, volume, medical, [notes](const std::string& line) {
+      if (notes) notes->push_back(line);
+    });
+  };
+  return {o->params, o->tf, decide};
+}
+
+std::vector<RenderOptionInfo> render_option_infos() {
+  CLI::App app{"dasray render"};
+  RenderOptions o;
+  add_render_options(&app, &o);
+  std::vector<RenderOptionInfo> infos;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_lnames().empty()) continue;  // the positional input and --help's short form
+    infos.push_back({option->get_lnames().front(), option->get_expected_min() == 0, option->get_description()});
+  }
+  return infos;
 }
 
 }  // namespace dasray::cli
