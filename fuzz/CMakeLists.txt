@@ -1,4 +1,4 @@
-# libFuzzer harnesses for every volume reader (issue 5). Built only in a separate clang
+# libFuzzer harnesses for every volume reader (issue 5) and the viewer's protocol (issue 14). Built only in a separate clang
 # configure (fuzz/run.sh does this):
 #   cmake -S . -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DDASRAY_FUZZ=ON \
 #         -DDASRAY_BUILD_TESTS=OFF -DDASRAY_BUILD_BENCH=OFF
@@ -27,8 +27,12 @@ endfunction()
 foreach(reader raw_sidecar nrrd metaimage nifti nifti_gz dicom inv3)
   dasray_add_fuzzer(${reader})
 endforeach()
+# The viewer's protocol (issue 14): the serve library is instrumented like the readers.
+target_compile_options(dasray_serve PRIVATE -fsanitize=fuzzer-no-link,${dasray_fuzz_sanitizers} ${dasray_fuzz_flags})
+dasray_add_fuzzer(protocol)
+target_link_libraries(fuzz_protocol PRIVATE dasray_serve)
 add_custom_target(dasray_fuzzers DEPENDS fuzz_raw_sidecar fuzz_nrrd fuzz_metaimage fuzz_nifti fuzz_nifti_gz
-                                         fuzz_dicom fuzz_inv3)
+                                         fuzz_dicom fuzz_inv3 fuzz_protocol)
 
 # Writes the seed corpora under fuzz/corpus/ with the library's own writers, GDCM and
 # libarchive (run.sh calls it only when asked: the seeds are committed).

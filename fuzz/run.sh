@@ -2,6 +2,7 @@
 # Builds the libFuzzer harnesses with clang (ASan + UBSan, separate build dir build/fuzz) and
 # runs each for a bounded time. Usage:
 #   fuzz/run.sh [READER...]          readers: raw_sidecar nrrd metaimage nifti nifti_gz dicom inv3
+#                                    protocol (the viewer's messages, file-picker paths, Host/Origin)
 # Environment: FUZZ_SECONDS (per harness, default 30), FUZZ_BUILD (default build/fuzz),
 #   CXX (default clang++), FUZZ_SEEDS=1 to regenerate fuzz/corpus/ first, FUZZ_ARGS (extra
 #   libFuzzer flags), FUZZ_MALLOC_LIMIT_MB (one allocation above it is an OOM finding, default
@@ -16,7 +17,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build/fuzz}
 seconds=${FUZZ_SECONDS:-30}
-all_readers=(raw_sidecar nrrd metaimage nifti nifti_gz dicom inv3)
+all_readers=(raw_sidecar nrrd metaimage nifti nifti_gz dicom inv3 protocol)
 readers=("$@")
 [[ ${#readers[@]} -eq 0 ]] && readers=("${all_readers[@]}")
 
