@@ -18,7 +18,8 @@ function(dasray_add_test name)
     target_link_libraries(${name} PRIVATE dasray_serve)
   endif()
   add_dependencies(${name} dasray_cli)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Each case carries its executable's name as a label, so CI can run a chosen set (`ctest -L`).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
