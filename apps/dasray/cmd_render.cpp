@@ -186,7 +186,13 @@ RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const 
 
 int run_render(RenderOptions& o, const RenderRunner& runner) {
   prepare_params(o);
-  if (runner) return runner(RenderJob{o.source, o.tf, o.params, o.mode, o.output, o.float_output, o.json});
+  if (runner) {
+    // The first-picture defaults read the whole volume (its histogram, what the TF shows), which
+    // no rank of dasray-mpi holds: it frames the box and takes presets as given.
+    if (!o.json && o.fit == "content")
+      std::fprintf(stderr, "dasray: framing the volume's box (--fit content needs the whole volume on one rank)\n");
+    return runner(RenderJob{o.source, o.tf, o.params, o.mode, o.output, o.float_output, o.json});
+  }
   // What the defaults chose: one line each on stderr, or with --json the "notes" array (so
   // that stdout and stderr merged still parse).
   std::vector<std::string> notes;

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "dasray/first_picture.h"
 #include "dasray/image.h"
 #include "dasray/render.h"
 #include "py_volume.h"
@@ -28,6 +29,8 @@ struct Rendering {
   std::vector<float> depth_mm;
   RenderStats stats;
   std::string mode, tf_name;
+  std::vector<std::string> notes;  // what the defaults chose, as `dasray render` prints them
+  bool empty = false;              // nothing was composited
   double step_voxels = 0;
   Dims dims{};
 };
@@ -106,7 +109,7 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
         const PyVolume::Prepared prepared = volume->prepare(
             needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip);
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
-        cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, nullptr);
+        cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, &out.notes);
         const TransferFunction chosen = tf ? *tf : decision.tf;
         const GradientTable* gradients =
             decision.smooth_gradients ? decision.smooth_gradients.get() : prepared.gradients.get();
@@ -115,6 +118,7 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
         out.image = std::move(result.image);
         out.depth_mm = std::move(result.depth_mm);
         out.stats = result.stats;
+        out.empty = image_is_empty(result.image);
         out.tf_name = chosen.name();
         out.dims = prepared.volume->dims();
       },
@@ -173,6 +177,8 @@ py::dict stats_dict(const Rendering& r) {
   j["output"] = nullptr;
   j["times_ms"] = cli::stage_times_json(r.stats.times);
   j["times_ms"]["load"] = 0.0;
+  j["notes"] = r.notes;
+  j["empty"] = r.empty;
   return py::module_::import("json").attr("loads")(j.dump());
 }
 

@@ -41,10 +41,14 @@ def test_compare_and_metrics_match_the_cli(cli, tmp_path):
     assert result.returncode == 0, result.stderr
     expected = json.loads(result.stdout)
     ours = dasray.compare(a.rgb, b.rgb)
+    # JSON has no inf/nan: the CLI writes null and names the kind under "nonfinite"; Python
+    # returns the float itself.
+    nonfinite = expected.pop("nonfinite", {})
     assert list(ours) == list(expected) == dasray.metric_names()
     for name, value in expected.items():
-        if value is None:  # JSON's undefined (ms_ssim of an image this small)
-            assert math.isnan(ours[name]), name
+        if value is None:
+            assert nonfinite.get(name) in ("nan", "inf", "-inf"), name
+            assert str(ours[name]) == nonfinite[name], name
         else:
             assert ours[name] == pytest.approx(value, rel=1e-9, abs=1e-12), name
     result = cli("metrics", tmp_path / "b.png", "--json")

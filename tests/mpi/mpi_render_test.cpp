@@ -45,7 +45,8 @@ struct Renders {
   Image8 single(const std::string& args) {
     const fs::path out = dir / "single.png";
     std::string log;
-    EXPECT_EQ(test::run_cli("render " + args + " --threads 1 -o '" + out.string() + "'", &log), 0) << log;
+    // dasray-mpi frames the volume's box (content framing needs the whole volume on one rank).
+    EXPECT_EQ(test::run_cli("render " + args + " --fit box --threads 1 -o '" + out.string() + "'", &log), 0) << log;
     return read_png(out);
   }
   Image8 mpi(int n, const std::string& args, std::string* log_out = nullptr) {
@@ -57,7 +58,8 @@ struct Renders {
   }
 };
 
-const std::string kPhantom = "--phantom shepp-logan --phantom-size 40 --size 64x64 --azimuth 30 --elevation 20 --no-early-termination";
+const std::string kPhantom =
+    "--phantom shepp-logan --phantom-size 40 --size 64x64 --azimuth 30 --elevation 20 --no-early-termination --preset ct-bone";
 
 TEST(MpiRender, FixedMipIsoEqualTheSingleProcessRender) {
   Renders r;
@@ -127,12 +129,17 @@ TEST(MpiRender, PartialReadsOfAnOddRawVolume) {
 TEST(MpiRender, RealScanReadInPartAndScattered) {
   DASRAY_REQUIRE_SHARED_DATA(data);
   Renders r;
-  for (const fs::path& scan : {data / "ct_tooth" / "tooth.nrrd", data / "ct_head_vtk_headsq" / "slices" / "quarter.nhdr"}) {
+  // Explicit windows: the first-picture presets of non-HU data come from the whole volume's
+  // histogram, which dasray-mpi's ranks do not have.
+  const std::pair<fs::path, std::string> scans[] = {
+      {data / "ct_tooth" / "tooth.nrrd", "--window 150 --level 175"},
+      {data / "ct_head_vtk_headsq" / "slices" / "quarter.nhdr", "--window 2500 --level 1800"}};
+  for (const auto& [scan, window] : scans) {
     if (!fs::exists(scan)) {
       std::printf("%s not found: skipped\n", scan.string().c_str());
       continue;
     }
-    const std::string args = "'" + scan.string() + "' --size 64x64 --no-early-termination --mode fixed";
+    const std::string args = "'" + scan.string() + "' --size 64x64 --no-early-termination --mode fixed " + window;
     const Image8 whole = r.single(args);
     for (int n : {3, 8}) EXPECT_LE(max_lsb(whole, r.mpi(n, args)), 1) << scan << ", " << n << " ranks";
   }
