@@ -2,6 +2,7 @@
 // dasray::Error naming the file, never a crash.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "dasray/error.h"
@@ -19,6 +20,14 @@ void expect_refused(const std::string& reader, const std::string& extension, Rea
   int checked = 0;
   for (const auto& entry : fs::directory_iterator(kRegressions / reader)) {
     if (entry.path().extension() == ".txt") continue;  // notes, not inputs
+#if defined(__SANITIZE_ADDRESS__)
+    // The guarded DICOM child stops GDCM's runaway allocations with an address-space limit,
+    // which ASan's shadow memory makes meaningless; those inputs are checked in Release.
+    if (entry.path().filename().string().rfind("oom-", 0) == 0) {
+      std::printf("%s: skipped under ASan (address-space limit)\n", entry.path().filename().c_str());
+      continue;
+    }
+#endif
     // The readers choose by extension, so give each input the one its harness used.
     const fs::path input = fs::temp_directory_path() / ("dasray_regression_" + entry.path().stem().stem().string() + extension);
     fs::copy_file(entry.path(), input, fs::copy_options::overwrite_existing);
