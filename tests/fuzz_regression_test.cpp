@@ -23,7 +23,7 @@ void expect_refused(const std::string& reader, const std::string& extension, Rea
 #if defined(__SANITIZE_ADDRESS__)
     // The guarded DICOM child stops GDCM's runaway allocations with an address-space limit,
     // which ASan's shadow memory makes meaningless; those inputs are checked in Release.
-    if (entry.path().filename().string().rfind("oom-", 0) == 0) {
+    if (reader == "dicom" && entry.path().filename().string().rfind("oom-", 0) == 0) {
       std::printf("%s: skipped under ASan (address-space limit)\n", entry.path().filename().c_str());
       continue;
     }
