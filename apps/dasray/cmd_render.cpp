@@ -127,8 +127,10 @@ void prepare_params(RenderOptions& o) {
 // What `dasray render` decides once the volume is known: a clinical preset's shading and blend
 // mode, the first-picture defaults, the view of a thin scan, framing to the content, smoothed
 // gradients. Shared with the Python module, so both make the same picture of the same options.
+// `cells`: the volume's macrocell grid when the caller keeps one (built here when null and needed).
 RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const Volume& volume,
-                             const MedicalInfo* medical, const std::function<void(const std::string&)>& note) {
+                             const MedicalInfo* medical, std::shared_ptr<const MacrocellGrid> cells,
+                             const std::function<void(const std::string&)>& note) {
   RenderDecision d;
   d.params = start;
   RenderParams& p = d.params;
@@ -164,7 +166,7 @@ RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const 
     if (!why.empty()) note(why);
   }
   if (o.fit == "content" && !p.enhance) {
-    d.cells = std::make_shared<MacrocellGrid>(volume);
+    d.cells = cells ? std::move(cells) : std::make_shared<const MacrocellGrid>(volume);
     const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
     std::vector<Vec3> points;
     const std::optional<Box> visible = visible_index_box(volume, *d.cells, tf, p.mode, iso, p.crop, &points);
@@ -210,7 +212,7 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
   const Volume volume = o.source.load(&medical);
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  const RenderDecision d = decide_render(o, o.params, volume, &medical, note);
+  const RenderDecision d = decide_render(o, o.params, volume, &medical, nullptr, note);
   const TransferFunction& tf = d.tf;
   const RenderParams& p = d.params;
   const RenderResult result = render(volume, tf, p, d.smooth_gradients.get(), d.cells.get());
@@ -334,8 +336,8 @@ RenderRequest parse_render_request(std::vector<std::string> args) {
   note_what_was_given(app, o.get());
   prepare_params(*o);
   auto decide = [o](const RenderParams& start, const Volume& volume, const MedicalInfo* medical,
-                    std::vector<std::string>* notes) {
-    return decide_render(*o, start, volume, medical, [notes](const std::string& line) {
+                    std::shared_ptr<const MacrocellGrid> cells, std::vector<std::string>* notes) {
+    return decide_render(*o, start, volume, medical, std::move(cells), [notes](const std::string& line) {
       if (notes) notes->push_back(line);
     });
   };

@@ -30,9 +30,10 @@ struct RenderRequest {
   RenderParams params;
   TransferChoice tf;
   // The render command's decisions for `volume`, starting from `start` (params as the caller
-  // adjusted them; `medical` may be null); the lines it would print go to `notes` when given.
+  // adjusted them; `medical` may be null). `cells`, when the caller keeps the volume's grid, is
+  // used instead of building one; the lines it would print go to `notes` when given.
   std::function<RenderDecision(const RenderParams& start, const Volume& volume, const MedicalInfo* medical,
-                               std::vector<std::string>* notes)>
+                               std::shared_ptr<const MacrocellGrid> cells, std::vector<std::string>* notes)>
       decide;
 };
 

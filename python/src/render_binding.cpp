@@ -109,11 +109,12 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
         const PyVolume::Prepared prepared = volume->prepare(
             needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip);
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
-        cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, &out.notes);
+        cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, prepared.cells, &out.notes);
         const TransferFunction chosen = tf ? *tf : decision.tf;
         const GradientTable* gradients =
             decision.smooth_gradients ? decision.smooth_gradients.get() : prepared.gradients.get();
-        RenderResult result = render(*prepared.volume, chosen, decision.params, gradients, prepared.cells.get());
+        const MacrocellGrid* cells = decision.cells ? decision.cells.get() : prepared.cells.get();
+        RenderResult result = render(*prepared.volume, chosen, decision.params, gradients, cells);
         params = decision.params;
         out.image = std::move(result.image);
         out.depth_mm = std::move(result.depth_mm);
