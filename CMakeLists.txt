@@ -17,6 +17,9 @@ option(DASRAY_WERROR "Treat warnings as errors" OFF)
 option(DASRAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DASRAY_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
 option(DASRAY_COVERAGE "Build with gcov line coverage (the coverage preset)" OFF)
+# TSan cannot see inside Debian's uninstrumented libtbb, so its builds run the library's loops on
+# plain std::threads instead (src/util/parallel.h).
+option(DASRAY_PARALLEL_STD "Run parallel loops on std::thread instead of oneTBB (on by default with DASRAY_TSAN)" ${DASRAY_TSAN})
 
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
@@ -70,6 +73,7 @@ target_include_directories(dasray PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(dasray SYSTEM PRIVATE ${HWY_INCLUDE_DIR})
+target_compile_definitions(dasray PRIVATE DASRAY_PARALLEL_STD=$<BOOL:${DASRAY_PARALLEL_STD}>)
 target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ${HWY_LIBRARY} ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:dasray_warnings>)
 # Medical formats (issue 5): DICOM via GDCM, NIfTI via niftilib, .inv3 via libarchive + tinyxml2.

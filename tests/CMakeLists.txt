@@ -13,7 +13,8 @@ function(dasray_add_test name)
     DASRAY_SHARED_DATA="${DASRAY_SHARED_DATA}"
     DASRAY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     DASRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    DASRAY_CLI="$<TARGET_FILE:dasray_cli>")
+    DASRAY_CLI="$<TARGET_FILE:dasray_cli>"
+    DASRAY_PARALLEL_STD=$<BOOL:${DASRAY_PARALLEL_STD}>)  # tests that include src/util/parallel.h
   if(name MATCHES "^serve_")
     target_link_libraries(${name} PRIVATE dasray_serve)
   endif()

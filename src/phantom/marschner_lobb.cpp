@@ -1,8 +1,6 @@
 // The Marschner–Lobb test signal (S. Marschner, R. Lobb, "An evaluation of reconstruction
 // filters for volume rendering", Visualization 1994): sampled at the Nyquist rate of its
 // carrier it is hard to reconstruct, so filter errors show up as visible ripples.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstdint>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "dasray/phantom.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -52,12 +51,10 @@ Volume make_marschner_lobb(int n) {
       radial[static_cast<std::size_t>(i + size * j)] = radial_term(sample_coord(i, size), sample_coord(j, size));
 
   float* voxels = volume.data<float>();
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size), [&](const tbb::blocked_range<std::int64_t>& ks) {
-    for (std::int64_t k = ks.begin(); k < ks.end(); ++k) {
-      const double axial = axial_term(sample_coord(k, size));
-      float* slice = voxels + volume.index(0, 0, k);
-      for (std::size_t ij = 0; ij < radial.size(); ++ij) slice[ij] = static_cast<float>(combine(axial, radial[ij]));
-    }
+  parallel_for_each(std::int64_t(0), size, [&](std::int64_t k) {
+    const double axial = axial_term(sample_coord(k, size));
+    float* slice = voxels + volume.index(0, 0, k);
+    for (std::size_t ij = 0; ij < radial.size(); ++ij) slice[ij] = static_cast<float>(combine(axial, radial[ij]));
   });
   volume.update_range();
   return volume;

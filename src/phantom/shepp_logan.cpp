@@ -1,7 +1,5 @@
 // The 3D Shepp–Logan head phantom: ten ellipsoids, rasterised one x-row at a time by solving
 // each ellipsoid's quadratic for the row's inside interval.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include "dasray/phantom.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -155,13 +154,9 @@ Volume make_shepp_logan(int n) {
   std::transform(kKakSlaney.begin(), kKakSlaney.end(), ellipsoids.begin(), make_ellipsoid);
 
   std::int16_t* voxels = volume.data<std::int16_t>();
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size), [&](const tbb::blocked_range<std::int64_t>& ks) {
-    for (std::int64_t k = ks.begin(); k < ks.end(); ++k) {
-      for (std::int64_t j = 0; j < size; ++j) {
-        rasterise_row(ellipsoids, -grid_coord(j, size), grid_coord(k, size), size,
-                      voxels + volume.index(0, j, k));
-      }
-    }
+  parallel_for_each(std::int64_t(0), size, [&](std::int64_t k) {
+    for (std::int64_t j = 0; j < size; ++j)
+      rasterise_row(ellipsoids, -grid_coord(j, size), grid_coord(k, size), size, voxels + volume.index(0, j, k));
   });
   volume.update_range();
   return volume;
@@ -181,9 +176,9 @@ Volume make_shepp_logan_box(int n, const VoxelBox& box) {
   std::array<Ellipsoid, kKakSlaney.size()> ellipsoids;
   std::transform(kKakSlaney.begin(), kKakSlaney.end(), ellipsoids.begin(), make_ellipsoid);
   // Whole rows are rasterised (the interval solve is per row) and the box's part kept.
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(box.lo[2], box.hi[2]), [&](const tbb::blocked_range<std::int64_t>& ks) {
+  parallel_ranges(box.lo[2], box.hi[2], [&](std::int64_t first_k, std::int64_t last_k) {
     std::vector<std::int16_t> row(static_cast<std::size_t>(size));
-    for (std::int64_t k = ks.begin(); k < ks.end(); ++k)
+    for (std::int64_t k = first_k; k < last_k; ++k)
       for (std::int64_t j = box.lo[1]; j < box.hi[1]; ++j) {
         rasterise_row(ellipsoids, -grid_coord(j, size), grid_coord(k, size), size, row.data());
         std::copy(row.begin() + box.lo[0], row.begin() + box.hi[0],

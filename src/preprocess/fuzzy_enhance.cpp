@@ -1,6 +1,4 @@
 // Pal-King fuzzy contrast enhancement applied to a whole volume (paper §3.1).
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstdint>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "dasray/fuzzy.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -25,10 +24,7 @@ void validate(const FuzzyParams& params) {
 // Runs fn(i) for every voxel index, in parallel chunks.
 template <class Fn>
 void for_each_voxel(std::size_t n, Fn&& fn) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) fn(i);
-                    });
+  parallel_for_each(std::size_t(0), n, fn, std::size_t(1) << 16);
 }
 
 struct Transform {

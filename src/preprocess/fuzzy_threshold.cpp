@@ -1,6 +1,4 @@
 // Threshold selection by minimum fuzziness: Huang & Wang (1995) fuzzy entropy over a histogram.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "dasray/fuzzy.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -153,9 +152,7 @@ FuzzyResult fuzzy_threshold(const Volume& volume) {
   // in parallel and take the first minimum serially (deterministic for any thread count).
   const Prefix prefix(h);
   std::vector<double> entropy(k, 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(1, k), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t s = r.begin(); s < r.end(); ++s) entropy[s] = split_entropy(h, prefix, s);
-  });
+  parallel_for_each(std::size_t(1), k, [&](std::size_t s) { entropy[s] = split_entropy(h, prefix, s); });
   std::size_t best = 1;
   for (std::size_t s = 2; s < k; ++s) {
     if (entropy[s] < entropy[best]) best = s;

@@ -1,7 +1,5 @@
 #include "dasray/gradient_table.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include <sys/mman.h>
 
@@ -10,6 +8,7 @@
 #include <cstdlib>
 
 #include "dasray/error.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -50,7 +49,7 @@ GradientTable::GradientTable(const Volume& volume)
     // One row at a time, with the neighbour rows and their spans fixed per row, so the inner
     // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
     // as voxel_gradient(): eq. 10's (hi - lo) / 2 with the indices clamped to the grid.
-    tbb::parallel_for(0, nz_, [&](int k) {
+    parallel_for_each(0, nz_, [&](int k) {
       const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, nz_ - 1);
       const float inv_dz = 0.5f;
       for (int j = 0; j < ny_; ++j) {

@@ -1,12 +1,12 @@
 #include "dasray/macrocell_grid.h"
 
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "dasray/sampling.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -49,7 +49,7 @@ MacrocellGrid::MacrocellGrid(const Volume& volume)
   visit_scalar(volume.type(), [&](auto tag) {
     using T = decltype(tag);
     const GridView<T> grid(volume);
-    tbb::parallel_for(0, cells_z_ * cells_y_, [&](int row) {
+    parallel_for_each(0, cells_z_ * cells_y_, [&](int row) {
       const int cy = row % cells_y_, cz = row / cells_y_;
       for (int cx = 0; cx < cells_x_; ++cx) ranges_[index(cx, cy, cz)] = block_range(grid, cx, cy, cz);
     });

@@ -2,10 +2,6 @@
 // then casts one ray per pixel over 16x16 tiles in parallel.
 #include "dasray/render.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
@@ -26,6 +22,7 @@
 #include "march_projection.h"
 #include "packet/packet_batch.h"
 #include "ray_clip.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -212,8 +209,8 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   result.depth_mm.assign(std::size_t(p.width) * p.height, INFINITY);
 
   const int tiles_x = (p.width + kTile - 1) / kTile, tiles_y = (p.height + kTile - 1) / kTile;
-  const int threads = p.threads > 0 ? p.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  tbb::enumerable_thread_specific<RayCounters> per_thread;
+  const int threads = resolve_thread_count(p.threads);
+  PerThread<RayCounters> per_thread;
   TickCalibration calibration;
   const RayClip clip(p);
   std::atomic<bool> cancelled{false};
@@ -324,12 +321,9 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
       }
     }
   };
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int tile = r.begin(); tile != r.end(); ++tile) render_tile(tile);
-    });
-  });
+  parallel_ranges(0, tiles_x * tiles_y, [&](int first, int last) {
+    for (int tile = first; tile != last; ++tile) render_tile(tile);
+  }, threads);
 
   RenderStats& stats = result.stats;
   stats.pixels = std::int64_t(p.width) * p.height;
@@ -337,7 +331,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   stats.isovalue = ctx.isovalue;
   stats.cancelled = cancelled.load();
   std::uint64_t sampling_ticks = 0, drawing_ticks = 0;
-  for (const RayCounters& c : per_thread) {
+  per_thread.for_each([&](const RayCounters& c) {
     stats.rays += c.rays;
     stats.samples += c.samples;
     stats.terminated_early += c.terminated_early;
@@ -346,7 +340,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
     stats.packet_busy_lane_steps += c.busy_lane_steps;
     sampling_ticks += c.sampling_ticks;
     drawing_ticks += c.drawing_ticks;
-  }
+  });
   const double tick_ms = calibration.ticks_per_ms() * threads;
   stats.times.preprocess_ms = preprocess_ms;
   stats.times.sampling_ms = double(sampling_ticks) / tick_ms;

@@ -1,6 +1,4 @@
 // reslice(): samples a plane (or a slab of parallel planes) of a volume on a square pixel grid.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +6,7 @@
 
 #include "dasray/error.h"
 #include "dasray/reslice.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -82,8 +81,8 @@ void sample_rows(const Volume& volume, const ResliceParams& params, const std::v
   const Vec3 s = volume.spacing_mm(), origin = volume.origin_mm();
   const Dims d = volume.dims();
   const Vec3 hi{d.x - 0.5 + kSnap, d.y - 0.5 + kSnap, d.z - 0.5 + kSnap};
-  tbb::parallel_for(tbb::blocked_range<int>(0, out->height), [&](const tbb::blocked_range<int>& rows) {
-    for (int r = rows.begin(); r != rows.end(); ++r) {
+  parallel_ranges(0, out->height, [&](int first_row, int last_row) {
+    for (int r = first_row; r != last_row; ++r) {
       for (int c = 0; c < out->width; ++c) {
         const Vec3 w = out->origin_mm + out->right * (c * out->pixel_mm) + out->down * (r * out->pixel_mm);
         Accumulator acc{params.slab_mode};

@@ -1,8 +1,8 @@
 #include "dasray/resample.h"
 
-#include <tbb/parallel_for.h>
 
 #include "dasray/sampling.h"
+#include "util/parallel.h"
 
 namespace dasray {
 
@@ -19,7 +19,7 @@ Volume resample(const Volume& source, Dims dims) {
     using T = decltype(tag);
     const GridView<T> grid(source);
     T* dst = out.data<T>();
-    tbb::parallel_for(std::int64_t(0), dims.z, [&](std::int64_t k) {
+    parallel_for_each(std::int64_t(0), dims.z, [&](std::int64_t k) {
       for (std::int64_t j = 0; j < dims.y; ++j)
         for (std::int64_t i = 0; i < dims.x; ++i) {
           const Vec3f p{float(first.x + double(i) * ratio.x), float(first.y + double(j) * ratio.y),
