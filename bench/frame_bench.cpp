@@ -27,7 +27,8 @@ namespace {
 
 struct Scene {
   Volume volume;
-  GradientTable gradients;
+  GradientTable gradients;  // exact int16 x 3
+  GradientTable compact;    // the compact 3-byte codes (the default)
   MacrocellGrid cells;
 };
 
@@ -40,7 +41,8 @@ const Scene& scene() {
       std::fprintf(stderr, "frame_bench: DASRAY_BENCH_VOLUME not set; using the 256^3 Shepp-Logan phantom\n");
       sc.volume = make_shepp_logan(256);
     }
-    sc.gradients = GradientTable(sc.volume);
+    sc.gradients = GradientTable(sc.volume, GradientFormat::exact);
+    sc.compact = GradientTable(sc.volume, GradientFormat::compact);
     sc.cells = MacrocellGrid(sc.volume);
     return sc;
   }();
@@ -56,7 +58,8 @@ double process_cpu_seconds() {
 // Args: mode (0 fixed, 1 mip, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
 // SIMD (0: scalar; 1: the AVX2 trilinear run kernel, the per-ray path before the packet core;
 // 2: the packet core on the best target, AVX-512 where present; 3: the packet core on AVX2),
-// shading from the gradient table. The packet core runs only what it knows (the fixed mode);
+// shading from the gradient table (0: central differences per sample; 1: the exact int16 x 3
+// table; 2: the compact 3-byte table, render()'s default). The packet core runs only what it knows (the fixed mode);
 // other modes take the per-ray path whatever this says.
 void BM_Frame(benchmark::State& state) {
   const Scene& s = scene();
@@ -79,7 +82,7 @@ void BM_Frame(benchmark::State& state) {
     p.camera.elevation_deg = 15.0;
     const double c0 = process_cpu_seconds();
     const auto w0 = std::chrono::steady_clock::now();
-    const RenderResult r = render(s.volume, tf, p, &s.gradients, &s.cells);
+    const RenderResult r = render(s.volume, tf, p, state.range(6) == 2 ? &s.compact : &s.gradients, &s.cells);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     cpu += process_cpu_seconds() - c0;
     samples += r.stats.samples;
@@ -101,22 +104,26 @@ void BM_Frame(benchmark::State& state) {
 
 BENCHMARK(BM_Frame)
     ->ArgNames({"mode", "step100", "skip", "threads", "size", "simd", "table"})
-    ->Args({3, 50, 1, 2, 512, 2, 1})   // DAS (safe), packet core (best target)
+    ->Args({3, 50, 1, 2, 512, 2, 2})   // DAS (safe), packet core (best target), compact gradients
+    ->Args({3, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({3, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
     ->Args({3, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
     ->Args({3, 50, 0, 2, 512, 1, 1})   // DAS, the paper's rule alone
     ->Args({3, 50, 0, 2, 512, 1, 0})   // DAS before issue 7: no skipping, shading per sample
-    ->Args({0, 50, 1, 2, 512, 2, 1})   // fixed 0.5 + ESS + ERT, packet core (best target)
+    ->Args({0, 50, 1, 2, 512, 2, 2})   // fixed 0.5 + ESS + ERT, packet core (best target), compact
+    ->Args({0, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({0, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
     ->Args({0, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
-    ->Args({0, 50, 0, 2, 512, 2, 1})   // fixed 0.5 + ERT, no skipping, packet core
+    ->Args({0, 50, 0, 2, 512, 2, 2})   // fixed 0.5 + ERT, no skipping, packet core, compact
+    ->Args({0, 50, 0, 2, 512, 2, 1})   // ... exact gradients
     ->Args({0, 50, 0, 2, 512, 3, 1})   // ... packet core on AVX2
     ->Args({0, 50, 0, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({0, 50, 0, 2, 512, 0, 1})   // the same, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 1})   // fixed 0.5 + ESS + ERT, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 0})   // ... and shading from central differences per sample
     ->Args({0, 50, 0, 2, 512, 0, 0})   // the baseline before issue 7: no ESS, scalar, no table
-    ->Args({4, 50, 1, 2, 512, 2, 1})   // das-iso, packet core
+    ->Args({4, 50, 1, 2, 512, 2, 2})   // das-iso, packet core, compact
+    ->Args({4, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({4, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
     ->Args({4, 50, 1, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({1, 50, 0, 2, 512, 2, 1})   // mip, packet core

@@ -1,7 +1,8 @@
 // The packet core (src/render/packet/) against the scalar per-ray path, its reference: the
 // same image, bit for bit (tolerance 0), and the same sample counts, on both SIMD widths, on
 // random views that graze the volume's faces, with crop boxes, clip planes, jitter, shading
-// on and off, skipping on and off and 16-bit volumes of both signs. Modes the core does not
+// on and off, skipping on and off, both gradient formats (exact int16 x 3, compact codes) and
+// 16-bit volumes of both signs. Modes the core does not
 // know must fall back to the scalar path.
 #include <gtest/gtest.h>
 
@@ -65,6 +66,7 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
   p.termination_opacity = 0.9 + u(rng) * 0.099;
   p.empty_space_skipping = u(rng) < 0.7;
   p.shading.enabled = u(rng) < 0.8;
+  p.exact_gradients = u(rng) < 0.35;  // both gradient formats, each with its own scalar reference
   const double m = u(rng);
   p.mode = m < 0.15 ? RenderMode::mip : (m < 0.45 ? RenderMode::das : (m < 0.6 ? RenderMode::das_iso : RenderMode::fixed));
   p.threads = 2;
@@ -117,7 +119,8 @@ void compare_random_views(const char* target, int expected_lanes) {
       set_packet_core(false);
       const RenderResult scalar = render(v, tf, p);
       expect_same(packet, scalar, std::string(target) + " view " + std::to_string(view) + " mode " +
-                                      std::to_string(int(p.mode)) + " type " + std::string(scalar_name(type)));
+                                      std::to_string(int(p.mode)) + " type " + std::string(scalar_name(type)) +
+                                      (p.exact_gradients ? " exact" : " compact"));
       compared += scalar.stats.samples > 0;
     }
   }

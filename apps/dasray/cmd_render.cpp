@@ -182,7 +182,8 @@ RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const 
     }
   }
   if (o.smooth_gradients_mm > 0)
-    d.smooth_gradients = std::make_shared<GradientTable>(gaussian_smoothed(volume, o.smooth_gradients_mm));
+    d.smooth_gradients = std::make_shared<GradientTable>(gaussian_smoothed(volume, o.smooth_gradients_mm),
+                                                         p.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
   return d;
 }
 
@@ -251,6 +252,8 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
       ->check(CLI::Range(0.0, 64.0));
   cmd->add_flag("--shade-on-the-fly", o->shade_on_the_fly,
                 "Shade with central differences of the reconstructed field at each sample instead of the trilinear gradient table");
+  cmd->add_flag("--exact-gradients", o->params.exact_gradients,
+                "Shade and step DAS from the exact int16 x 3 gradient table (6 bytes a voxel) instead of the compact 3-byte one");
   cmd->add_flag("--enhance", o->params.enhance,
                 "Fuzzy-enhance the volume first (Pal-King + INT); its automatic threshold becomes the default --iso");
   cmd->add_option("--fuzzy-iterations", o->params.fuzzy.iterations, "How many times INT is applied")

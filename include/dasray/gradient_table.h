@@ -2,28 +2,42 @@
 // The paper's "linear table" of gradients (§3.3): eq. 10 central differences at every voxel,
 // computed once per volume in the preprocessing stage and looked up while marching.
 //
-// Layout: int16 x 3 per voxel with one float scale per volume (6 bytes/voxel, half of
-// float x 3). Quantisation error is <= scale/2 = max|grad| / 65534 per component, far below
-// what the step prediction of eq. 8 or Blinn–Phong shading can notice.
+// Two layouts (GradientFormat):
+//  - exact: int16 x 3 per voxel with one float scale per volume (6 bytes/voxel, half of
+//    float x 3). Quantisation error is <= scale/2 = max|grad| / 65534 per component.
+//  - compact (the default): 3 bytes/voxel, an octahedral direction and a length
+//    (gradient_code.h): worst direction error about 1 degree, length within 1/32; half the
+//    memory, and one 32-bit gather per corner in the packet core instead of two.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 
+#include "dasray/gradient_code.h"
 #include "dasray/sampling.h"
 #include "dasray/volume.h"
 
 namespace dasray {
+
+enum class GradientFormat { exact, compact };
 
 class GradientTable {
  public:
   GradientTable() = default;
   // Builds the table (parallel over slices). Gradients are in index units (value per voxel),
   // clamped at the volume's faces as voxel_gradient() is. Throws memory if the table does not fit.
-  explicit GradientTable(const Volume& volume);
+  explicit GradientTable(const Volume& volume, GradientFormat format = GradientFormat::compact);
 
   bool empty() const { return count_ == 0; }
-  std::size_t bytes() const { return count_ * sizeof(std::int16_t); }
+  GradientFormat format() const { return format_; }
+  // Bytes of storage: 6 a voxel (exact) or 3 (compact).
+  std::size_t bytes() const { return format_ == GradientFormat::exact ? count_ * sizeof(std::int16_t) : count_; }
+  // The factor from stored units to index units (value per voxel), applied after interpolation.
   float scale() const { return scale_; }
+  // Bytes a table of `voxels` voxels takes in `format` (the memory guard's figure).
+  static std::size_t bytes_for(std::size_t voxels, GradientFormat format) {
+    return voxels * (format == GradientFormat::exact ? 6 : 3);
+  }
 
   // The gradient stored at the voxel nearest to p_index (the paper's choice).
   Vec3f nearest(Vec3f p) const {
@@ -42,6 +56,7 @@ class GradientTable {
     detail::split(p.x, nx_, &i0, &si, &u);
     detail::split(p.y, ny_, &j0, &sj, &v);
     detail::split(p.z, nz_, &k0, &sk, &w);
+    if (format_ == GradientFormat::compact) return compact_trilinear(i0, si, j0, sj, k0, sk, u, v, w);
     const std::int16_t* c = &grad_[3 * (std::size_t(i0) + std::size_t(nx_) * (j0 + std::size_t(ny_) * k0))];
     const std::ptrdiff_t ox = 3 * si, oy = std::ptrdiff_t(3) * nx_ * sj, oz = std::ptrdiff_t(3) * nx_ * ny_ * sk;
     float out[3];
@@ -56,21 +71,56 @@ class GradientTable {
     }
     return {out[0], out[1], out[2]};
   }
-  // The int16 triples, x fastest (the packet core gathers from them).
+  // The exact format's int16 triples, x fastest (the packet core gathers from them).
   const std::int16_t* raw() const { return grad_.get(); }
+  // The compact format's 3-byte codes, x fastest, followed by one padding byte so a 32-bit
+  // read of the last code stays inside the allocation.
+  const std::uint8_t* codes() const { return reinterpret_cast<const std::uint8_t*>(grad_.get()); }
   Vec3f at(int i, int j, int k) const {
-    const std::int16_t* g = &grad_[3 * (std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k))];
+    const std::size_t index = std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k);
+    if (format_ == GradientFormat::compact) {
+      const Vec3f g = gradient_code::decode(code(index));
+      return {g.x * scale_, g.y * scale_, g.z * scale_};
+    }
+    const std::int16_t* g = &grad_[3 * index];
     return {g[0] * scale_, g[1] * scale_, g[2] * scale_};
   }
 
  private:
+  // The code of a voxel: the low 3 bytes of a 32-bit read (little-endian), as the SIMD gather.
+  std::uint32_t code(std::size_t index) const {
+    std::uint32_t word;
+    std::memcpy(&word, codes() + 3 * index, sizeof(word));
+    return word & 0xffffffu;
+  }
+  // trilinear() on the compact codes: decode the 8 corners, the same lerps, then the scale.
+  [[gnu::always_inline]] Vec3f compact_trilinear(int i0, int si, int j0, int sj, int k0, int sk, float u, float v,
+                                                 float w) const {
+    const std::size_t base = std::size_t(i0) + std::size_t(nx_) * (j0 + std::size_t(ny_) * k0);
+    const std::size_t oy = std::size_t(nx_) * sj, oz = std::size_t(nx_) * ny_ * sk;
+    const Vec3f g[8] = {gradient_code::decode(code(base)),           gradient_code::decode(code(base + si)),
+                        gradient_code::decode(code(base + oy)),      gradient_code::decode(code(base + si + oy)),
+                        gradient_code::decode(code(base + oz)),      gradient_code::decode(code(base + si + oz)),
+                        gradient_code::decode(code(base + oy + oz)), gradient_code::decode(code(base + si + oy + oz))};
+    const auto tri = [&](float Vec3f::*a) {
+      const float c00 = g[0].*a + (g[1].*a - g[0].*a) * u;
+      const float c10 = g[2].*a + (g[3].*a - g[2].*a) * u;
+      const float c01 = g[4].*a + (g[5].*a - g[4].*a) * u;
+      const float c11 = g[6].*a + (g[7].*a - g[6].*a) * u;
+      const float c0 = c00 + (c10 - c00) * v, c1 = c01 + (c11 - c01) * v;
+      return (c0 + (c1 - c0) * w) * scale_;
+    };
+    return {tri(&Vec3f::x), tri(&Vec3f::y), tri(&Vec3f::z)};
+  }
+
   // Uninitialised and backed by transparent huge pages where the kernel allows: zero-filling
   // and faulting in 4 KiB pages cost ten times the eq. 10 arithmetic on a 256^3 volume.
   struct FreeDeleter {
     void operator()(std::int16_t* p) const;
   };
   std::unique_ptr<std::int16_t[], FreeDeleter> grad_;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0;  // int16 components (exact) or code bytes (compact)
+  GradientFormat format_ = GradientFormat::compact;
   float scale_ = 1.0f;
   int nx_ = 0, ny_ = 0, nz_ = 0;
 };

@@ -77,6 +77,10 @@ struct RenderParams {
   // reconstructed field at each sample (exactly so away from the faces, up to the table's
   // quantisation), at a third of the reads. false: differences of the field at each sample.
   bool shade_from_table = true;
+  // The gradient table render() builds when none is passed: false, the compact 3-byte codes
+  // (gradient_code.h: ~1 degree worst direction error, half the memory, faster); true, the
+  // exact int16 x 3 table of before (6 bytes a voxel). A table passed in keeps its own format.
+  bool exact_gradients = false;
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
   DasParams das;

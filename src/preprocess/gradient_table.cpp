@@ -31,22 +31,27 @@ std::int16_t* allocate_table(std::size_t count) {
 
 void GradientTable::FreeDeleter::operator()(std::int16_t* p) const { std::free(p); }
 
-GradientTable::GradientTable(const Volume& volume)
-    : nx_(int(volume.dims().x)), ny_(int(volume.dims().y)), nz_(int(volume.dims().z)) {
+GradientTable::GradientTable(const Volume& volume, GradientFormat format)
+    : format_(format), nx_(int(volume.dims().x)), ny_(int(volume.dims().y)), nz_(int(volume.dims().z)) {
   const std::size_t voxels = static_cast<std::size_t>(volume.dims().voxel_count());
-  if (voxels * 3 * sizeof(std::int16_t) > available_memory_bytes())
-    throw Error(ErrorKind::memory, "gradient table needs " + std::to_string(voxels * 6 >> 20) + " MiB");
+  const std::size_t need = bytes_for(voxels, format);
+  if (need > available_memory_bytes())
+    throw Error(ErrorKind::memory, "gradient table needs " + std::to_string(need >> 20) + " MiB");
+  const bool compact = format == GradientFormat::compact;
   visit_scalar(volume.type(), [&](auto tag) {
     using T = decltype(tag);
     const GridView<T> grid(volume);
     // The largest difference of neighbours bounds every component, so one pass over the data
     // range gives the quantisation scale: |grad| <= (max - min) per voxel.
     const double range = volume.value_max() - volume.value_min();
-    scale_ = range > 0 ? static_cast<float>(range / 32767.0) : 1.0f;
+    scale_ = range > 0 ? static_cast<float>(range / (compact ? double(gradient_code::kLengthUnits) : 32767.0)) : 1.0f;
     const float inv = 1.0f / scale_;
     count_ = voxels * 3;
-    grad_.reset(allocate_table(count_));
-    if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(count_ * 2 >> 20) + " MiB failed");
+    // The compact codes are read 4 bytes at a time: one byte of padding after the last.
+    grad_.reset(allocate_table(compact ? (count_ + 2) / 2 : count_));
+    if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(need >> 20) + " MiB failed");
+    std::uint8_t* codes = reinterpret_cast<std::uint8_t*>(grad_.get());
+    if (compact) codes[count_] = 0;
     // One row at a time, with the neighbour rows and their spans fixed per row, so the inner
     // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
     // as voxel_gradient(): eq. 10's (hi - lo) / 2 with the indices clamped to the grid.
@@ -61,11 +66,20 @@ GradientTable::GradientTable(const Volume& volume)
         const T* yp = &grid.voxels[grid.stride_y * j1 + grid.stride_z * k];
         const T* zm = &grid.voxels[grid.stride_y * j + grid.stride_z * k0];
         const T* zp = &grid.voxels[grid.stride_y * j + grid.stride_z * k1];
-        std::int16_t* out = &grad_[3 * (std::size_t(nx_) * (j + std::size_t(ny_) * k))];
+        const std::size_t row_start = 3 * (std::size_t(nx_) * (j + std::size_t(ny_) * k));
+        std::int16_t* out = &grad_[row_start];
+        std::uint8_t* out_codes = codes + row_start;
         const auto store = [&](int i, float gx) {
+          const float gy = (float(yp[i]) - float(ym[i])) * inv_dy, gz = (float(zp[i]) - float(zm[i])) * inv_dz;
+          if (compact) {
+            const std::uint32_t c = gradient_code::encode(gx, gy, gz, inv);
+            out_codes[3 * i + 0] = std::uint8_t(c), out_codes[3 * i + 1] = std::uint8_t(c >> 8);
+            out_codes[3 * i + 2] = std::uint8_t(c >> 16);
+            return;
+          }
           out[3 * i + 0] = quantize(gx * inv);
-          out[3 * i + 1] = quantize((float(yp[i]) - float(ym[i])) * inv_dy * inv);
-          out[3 * i + 2] = quantize((float(zp[i]) - float(zm[i])) * inv_dz * inv);
+          out[3 * i + 1] = quantize(gy * inv);
+          out[3 * i + 2] = quantize(gz * inv);
         };
         if (nx_ == 1) {
           store(0, 0.0f);

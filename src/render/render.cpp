@@ -190,8 +190,10 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     if (!mip && !das && p.mode != RenderMode::fixed) return false;
     const bool shaded = !mip && ctx.shading.enabled;
     const GradientTable* table = das ? gradients : (shaded ? ctx.shading_table : nullptr);
+    const bool compact = table && table->format() == GradientFormat::compact;
     *scene = {g.voxels, std::is_signed_v<std::remove_cv_t<std::remove_pointer_t<decltype(g.voxels)>>>, g.nx, g.ny, g.nz,
-              table ? table->raw() : nullptr, table ? table->scale() : 1.0f, &ctx, mip};
+              table && !compact ? table->raw() : nullptr, table ? table->scale() : 1.0f, compact ? table->codes() : nullptr,
+              &ctx, mip};
     scene->shaded = shaded;
     scene->first_hit = p.mode == RenderMode::das_iso;
     scene->volume = &volume;
@@ -444,7 +446,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   GradientTable built;
   const bool shade_from_table = params.shading.enabled && params.shade_from_table && !is_projection(params.mode);
   if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
-    built = GradientTable(*source);
+    built = GradientTable(*source, params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
     gradients = &built;
   }
   if (shade_from_table) ctx.shading_table = gradients;

@@ -44,6 +44,8 @@ struct FixedScene {
   int nx = 0, ny = 0, nz = 0;
   const std::int16_t* gradients = nullptr;  // GradientTable::raw(); nullptr: shading off
   float gradient_scale = 1;
+  // The compact table's codes (GradientTable::codes()) instead of `gradients`; nullptr: exact.
+  const std::uint8_t* gradient_codes = nullptr;
   const RayContext* ctx = nullptr;
   bool mip = false;  // march_mip instead of march_fixed
   // DAS: `gradients` is the step table (always set), `shaded` says whether to shade from it;

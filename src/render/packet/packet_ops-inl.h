@@ -13,6 +13,7 @@
 
 #include <hwy/highway.h>
 
+#include "dasray/gradient_code.h"
 #include "packet_batch.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -61,7 +62,8 @@ class Grid {
  public:
   explicit Grid(const FixedScene& sc)
       : voxels_(reinterpret_cast<const std::int32_t*>(sc.voxels)),
-        gradients_(reinterpret_cast<const std::int32_t*>(sc.gradients)) {
+        gradients_(reinterpret_cast<const std::int32_t*>(sc.gradients)),
+        codes_(reinterpret_cast<const std::int32_t*>(sc.gradient_codes)) {
     const DF df;
     const DI di;
     const int n[3] = {sc.nx, sc.ny, sc.nz};
@@ -79,8 +81,13 @@ class Grid {
     grad_ox_ = hn::Set(di, 6 * step[0]);
     grad_oy_ = hn::Set(di, 6 * step[1] * sc.nx);
     grad_oz_ = hn::Set(di, 6 * step[2] * sc.nx * sc.ny);
+    code_ox_ = hn::Set(di, 3 * step[0]);
+    code_oy_ = hn::Set(di, 3 * step[1] * sc.nx);
+    code_oz_ = hn::Set(di, 3 * step[2] * sc.nx * sc.ny);
     grad_scale_ = hn::Set(df, sc.gradient_scale);
   }
+
+  bool compact() const { return codes_ != nullptr; }
 
   // detail::split on the three axes.
   HWY_INLINE Cell locate(VF px, VF py, VF pz) const {
@@ -110,6 +117,7 @@ class Grid {
   // GradientTable::trilinear: two gathers a corner ((g0, g1) and (g1, g2); the second starts
   // 2 bytes in, so the last voxel's read ends inside the table), seven lerps a component.
   HWY_INLINE Gradient gradient(const Cell& c) const {
+    if (compact()) return compact_gradient(c);
     const DI di;
     const VI b = hn::Mul(c.index, hn::Set(di, 6));
     const VI off[8] = {b,
@@ -141,8 +149,12 @@ class Grid {
     const VF half = hn::Set(df, 0.5f);
     auto round = [&](VF x, int a) { return hn::ConvertTo(di, hn::Add(hn::Min(hn::Max(x, hn::Zero(df)), hi_[a]), half)); };
     const VI index = hn::Add(round(px, 0), hn::Add(hn::Mul(round(py, 1), stride_y_), hn::Mul(round(pz, 2), stride_z_)));
-    const VI b = hn::Mul(index, hn::Set(di, 6));
     Gradient g;
+    if (compact()) {
+      decode(hn::GatherOffset(di, codes_, hn::Mul(index, hn::Set(di, 3))), &g);
+      return {hn::Mul(g.x, grad_scale_), hn::Mul(g.y, grad_scale_), hn::Mul(g.z, grad_scale_)};
+    }
+    const VI b = hn::Mul(index, hn::Set(di, 6));
     VF unused;
     unpack<true>(hn::GatherOffset(di, gradients_, b), &g.x, &g.y);
     unpack<true>(hn::GatherOffset(di, gradients_, hn::Add(b, hn::Set(di, 2))), &unused, &g.z);
@@ -153,6 +165,45 @@ class Grid {
   }
 
  private:
+  // gradient_code::decode of the low 3 bytes of each lane's word (in length units).
+  HWY_INLINE static void decode(VI word, Gradient* g) {
+    const DF df;
+    const DI di;
+    const VF one = hn::Set(df, 1.0f), step = hn::Set(df, gradient_code::kOctStep);
+    const VF x = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<24>(hn::ShiftLeft<24>(word))), step);
+    const VF y = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<24>(hn::ShiftLeft<16>(word))), step);
+    const VF ax = hn::Abs(x), ay = hn::Abs(y);
+    const VF z = hn::Sub(hn::Sub(one, ax), ay);
+    const MF lower = hn::Lt(z, hn::Zero(df));
+    const VF ox = hn::IfThenElse(lower, hn::CopySign(hn::Sub(one, ay), x), x);
+    const VF oy = hn::IfThenElse(lower, hn::CopySign(hn::Sub(one, ax), y), y);
+    const VI length_bits = hn::And(hn::ShiftLeft<3>(word), hn::Set(di, static_cast<std::int32_t>(gradient_code::kLengthMask)));
+    const VF m = hn::Mul(hn::BitCast(df, length_bits), hn::Set(df, gradient_code::kLengthLift));
+    g->x = hn::Mul(ox, m);
+    g->y = hn::Mul(oy, m);
+    g->z = hn::Mul(z, m);
+  }
+
+  // GradientTable::compact_trilinear: one gather a corner (3 bytes at 3 * index; the table's
+  // padding byte keeps the last read inside it), decode, the same lerps, then the scale.
+  HWY_INLINE Gradient compact_gradient(const Cell& c) const {
+    const DI di;
+    const VI b = hn::Mul(c.index, hn::Set(di, 3));
+    const VI oyz[4] = {b, hn::Add(b, code_oy_), hn::Add(b, code_oz_), hn::Add(b, hn::Add(code_oy_, code_oz_))};
+    Gradient row[4];  // the x-lerps of the corner pairs (j, k) = (0,0), (1,0), (0,1), (1,1)
+    for (int r = 0; r < 4; ++r) {
+      Gradient g0, g1;
+      decode(hn::GatherOffset(di, codes_, oyz[r]), &g0);
+      decode(hn::GatherOffset(di, codes_, hn::Add(oyz[r], code_ox_)), &g1);
+      row[r] = {lerp(g0.x, g1.x, c.u), lerp(g0.y, g1.y, c.u), lerp(g0.z, g1.z, c.u)};
+    }
+    auto tri = [&](VF Gradient::*a) {
+      const VF c0 = lerp(row[0].*a, row[1].*a, c.v), c1 = lerp(row[2].*a, row[3].*a, c.v);
+      return hn::Mul(lerp(c0, c1, c.w), grad_scale_);
+    };
+    return {tri(&Gradient::x), tri(&Gradient::y), tri(&Gradient::z)};
+  }
+
   HWY_INLINE void split(VF x, int a, VI* cell, VF* frac) const {
     const DF df;
     const DI di;
@@ -164,10 +215,11 @@ class Grid {
 
   const std::int32_t* voxels_;
   const std::int32_t* gradients_;
+  const std::int32_t* codes_;
   VF hi_[3];
   VI last_[3];
   int n_[3];
-  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_;
+  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_ox_, code_oy_, code_oz_;
   VF grad_scale_;
 };
 
