@@ -61,7 +61,8 @@ CellOccupancy::CellOccupancy(const MacrocellGrid& grid, const TfTable& table, co
   std::vector<std::uint32_t> opaque_before(table.entries.size() + 1, 0);
   for (std::size_t i = 0; i < table.entries.size(); ++i)
     opaque_before[i + 1] = opaque_before[i] + (table.entries[i].a > 0.0f ? 1 : 0);
-  occupied_.resize(grid.cell_count());
+  // Three zero bytes after the last cell: the packet core reads a cell's byte with a 32-bit gather.
+  occupied_.resize(grid.cell_count() + 3);
   const auto& ranges = grid.ranges();
   for (std::size_t c = 0; c < ranges.size(); ++c) {
     const MacrocellGrid::Range r = ranges[c];

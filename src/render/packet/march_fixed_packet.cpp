@@ -7,9 +7,10 @@
 // Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
 // each a pair of x-neighbours), classification (a gather from the table), optical depth; the
 // lanes whose sample is not transparent then gather colour and the 8 gradient corners, shade
-// and composite. The control that differs between rays -- entering, the macrocell walk,
-// finishing and taking the next ray -- runs per lane in scalar code, only for the lanes
-// that need it, which is once per macrocell crossed.
+// and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
+// occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
+// entering, finishing and taking the next ray run per lane in scalar code, only for the
+// lanes whose ray ended.
 #include <cmath>
 #include <cstring>
 
@@ -27,37 +28,33 @@
 #include <hwy/highway.h>
 
 #include "render/packet/packet_ops-inl.h"
+#include "render/packet/cell_walk-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
 namespace HWY_NAMESPACE {
 
-// One lane's ray and its progress. A lane with ray < 0 is idle; a lane whose k reached
-// cell_end needs its scalar control (cell walk, finish, refill) before the next step.
+// One lane's ray and its progress. A lane with ray < 0 is idle (for good when idle[l] is set);
+// a lane whose k reached cell_end needs its control (the cell walk, or finish and refill)
+// before the next step.
 struct LaneState {
-  alignas(64) int ray[kMaxLanes], k[kMaxLanes], n[kMaxLanes], cell_end[kMaxLanes], opaque[kMaxLanes];
+  alignas(64) int ray[kMaxLanes], k[kMaxLanes], n[kMaxLanes], cell_end[kMaxLanes], opaque[kMaxLanes], idle[kMaxLanes];
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
   alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
-  RayInverse inverse[kMaxLanes];  // for the cell walk, computed once a ray
+  alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
-
-// march_fixed's position(k): the sample of segment k at its offset within the (clipped) segment.
-inline float position(const LaneState& s, int l, float dt, int k) {
-  const float seg = s.t0[l] + static_cast<float>(k) * dt;
-  return seg + s.off[l] * min_of(dt, s.t1[l] - seg);
-}
 
 class Control {
  public:
   Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s)
       : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip) {}
 
-  // Brings lane l to a sample it must take, finishing its ray and taking the tile's next
-  // ones as needed; leaves it idle when the tile has no ray left.
-  void settle(int l) {
+  // Brings lane l to a ray it must march (k < n, not opaque), finishing its ray and taking
+  // the tile's next ones as needed; leaves it idle for good when the tile has no ray left.
+  // The cell walk is the caller's, in lanes (cell_walk-inl.h).
+  void refill(int l) {
     LaneState& s = *s_;
-    const float dt = ctx_.step_mm;
     for (;;) {
       if (s.ray[l] < 0) {
         if (next_ >= batch_.count) return idle(l);
@@ -68,17 +65,6 @@ class Control {
         finish(l);
         continue;
       }
-      if (s.k[l] < s.cell_end[l]) return;
-      // march_fixed's cell walk, unchanged.
-      const IndexRay ray{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
-      const int k = s.k[l];
-      const CellVisit cell = visit_cell(ctx_.skipper, ray, s.inverse[l], position(s, l, dt, k));
-      const int exit_k = static_cast<int>(first_sample_at_or_after(cell.t_exit, s.t0[l], dt, s.off[l], s.n[l]));
-      if (cell.empty) {
-        s.k[l] = exit_k > k ? exit_k : k + 1;
-        continue;
-      }
-      s.cell_end[l] = exit_k > k ? exit_k : k + 1;
       return;
     }
   }
@@ -91,7 +77,8 @@ class Control {
     s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
     s.t0[l] = batch_.t0[i], s.t1[l] = batch_.t1[i], s.off[l] = batch_.offset[i];
     s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
-    s.inverse[l] = RayInverse(IndexRay{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}});
+    const RayInverse inverse(IndexRay{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}});
+    s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
     const float n = std::ceil((s.t1[l] - s.t0[l]) / ctx_.step_mm);
     s.n[l] = n > 0 ? static_cast<int>(n) : 0;
     s.k[l] = 0;
@@ -115,12 +102,14 @@ class Control {
   void idle(int l) {
     LaneState& s = *s_;
     s.ray[l] = -1;
+    s.idle[l] = -1;
     s.k[l] = 0;
     s.cell_end[l] = -1;  // never busy
     s.n[l] = 0;
     s.opaque[l] = 0;
     s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
     s.t0[l] = s.t1[l] = s.off[l] = 0.0f;
+    s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
   }
 
   const RayContext& ctx_;
@@ -131,6 +120,44 @@ class Control {
   int next_ = 0;
 };
 
+// Brings every lane to a sample it must take: finishing and refilling in scalar code for the
+// lanes whose ray ended, and for the others march_fixed's cell walk in lanes -- a lane in an
+// empty cell jumps to the first lattice sample past it and looks again, a lane in an occupied
+// one marches until that cell's exit sample.
+HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& s, int W, VF dt) {
+  const DF df;
+  const DI di;
+  for (;;) {
+    const VI k = hn::Load(di, s.k), cell_end = hn::Load(di, s.cell_end), n = hn::Load(di, s.n);
+    const auto need = hn::AndNot(hn::Ne(hn::Load(di, s.idle), hn::Zero(di)), hn::Not(hn::Lt(k, cell_end)));
+    if (hn::AllFalse(di, need)) return;
+    const auto ended = hn::Or(hn::Lt(hn::Load(di, s.ray), hn::Zero(di)),
+                              hn::Or(hn::Ne(hn::Load(di, s.opaque), hn::Zero(di)), hn::Not(hn::Lt(k, n))));
+    const auto refill = hn::And(need, ended);
+    if (!hn::AllFalse(di, refill)) {
+      alignas(64) std::int32_t r[kMaxLanes];
+      hn::Store(hn::VecFromMask(di, refill), di, r);
+      for (int l = 0; l < W; ++l)
+        if (r[l]) control.refill(l);
+      continue;
+    }
+    // Every lane left needs a cell visit at its sample k (only with skipping: without it
+    // cell_end is n, so such a lane has ended).
+    const VF t0 = hn::Load(df, s.t0), off = hn::Load(df, s.off);
+    const VF seg = hn::Add(t0, hn::Mul(hn::ConvertTo(df, k), dt));
+    const VF t = hn::Add(seg, hn::Mul(off, hn::Min(dt, hn::Sub(hn::Load(df, s.t1), seg))));
+    const VF o[3] = {hn::Load(df, s.ox), hn::Load(df, s.oy), hn::Load(df, s.oz)};
+    const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
+    const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
+    const LaneCell cell = walk.visit(o, d, inv, t);
+    const VI exit_k = lane_first_sample(cell.t_exit, t0, hn::GetLane(dt), off, n);
+    const VI next = hn::IfThenElse(hn::Gt(exit_k, k), exit_k, hn::Add(k, hn::Set(di, 1)));
+    const auto empty = hn::RebindMask(di, cell.empty);
+    hn::Store(hn::IfThenElse(hn::And(need, empty), next, k), di, s.k);
+    hn::Store(hn::IfThenElse(hn::AndNot(empty, need), next, cell_end), di, s.cell_end);
+  }
+}
+
 template <bool Signed, bool Mip>
 void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const DF df;
@@ -138,13 +165,15 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   const TfTable& table = *ctx.table;
-  LaneState s;
+  LaneState s{};  // every lane idle and zeroed until refill loads a ray
   Control control(sc, batch, out, &s);
   for (int l = 0; l < W; ++l) {
     s.ray[l] = -1;
     s.k[l] = 0;
     s.cell_end[l] = 0;
     s.opaque[l] = 0;
+    s.idle[l] = 0;
+    s.n[l] = 0;
   }
   for (int i = 0; i < batch.count; ++i) {
     out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
@@ -153,18 +182,14 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
 
   const Grid grid(sc);
   const Shader shader(ctx);
+  const CellWalk walk(ctx.skipper);
   const VF dt = hn::Set(df, ctx.step_mm), zero = hn::Zero(df);
   const float* entries = reinterpret_cast<const float*>(table.entries.data());
   const VF term = hn::Set(df, ctx.termination_depth_mm);
   const bool shaded = sc.shaded;
 
   for (;;) {
-    // Scalar control for the lanes that need it.
-    const VI k = hn::Load(di, s.k);
-    if (!hn::AllTrue(di, hn::Lt(k, hn::Load(di, s.cell_end)))) {
-      for (int l = 0; l < W; ++l)
-        if (s.ray[l] < 0 || s.k[l] >= s.cell_end[l]) control.settle(l);
-    }
+    settle_lanes(control, walk, s, W, dt);
     const VI kk = hn::Load(di, s.k);
     const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
     if (hn::AllFalse(di, busy_i)) break;  // every lane idle: the tile is done

@@ -1,0 +1,119 @@
+// The macrocell walk in lanes: empty_space.h's visit_cell and first_sample_at_or_after for
+// every lane of a packet at once, in their operation order (the lattice arithmetic in double,
+// as there), so the fixed-step packet march jumps to exactly the samples the per-ray path
+// jumps to. Compiled once per Highway target, like packet_ops-inl.h.
+#if defined(DASRAY_CELL_WALK_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef DASRAY_CELL_WALK_INL_H_
+#undef DASRAY_CELL_WALK_INL_H_
+#else
+#define DASRAY_CELL_WALK_INL_H_
+#endif
+
+#include <cmath>
+#include <cstdint>
+
+#include <hwy/highway.h>
+
+#include "dasray/macrocell_grid.h"
+#include "render/empty_space.h"
+#include "render/packet/packet_ops-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace dasray::packet {
+namespace HWY_NAMESPACE {
+
+struct LaneCell {
+  MF empty;
+  VF t_exit;  // +inf where the ray never leaves the cell inside the box
+};
+
+class CellWalk {
+ public:
+  explicit CellWalk(const CellSkipper& s) : occupied_(reinterpret_cast<const std::int32_t*>(s.occupied)) {
+    const DF df;
+    const DI di;
+    const int cells[3] = {s.cells_x, s.cells_y, s.cells_z};
+    const float max[3] = {s.max_x, s.max_y, s.max_z};
+    for (int a = 0; a < 3; ++a) {
+      max_[a] = hn::Set(df, max[a]);
+      last_[a] = hn::Set(di, cells[a] - 1);
+    }
+    cells_x_ = hn::Set(di, s.cells_x);
+    cells_y_ = hn::Set(di, s.cells_y);
+  }
+
+  // visit_cell at o + d t (inv = RayInverse::inv); CellOccupancy pads its bytes so the 32-bit
+  // gather of the last cell's byte stays inside them.
+  HWY_INLINE LaneCell visit(const VF o[3], const VF d[3], const VF inv[3], VF t) const {
+    const DF df;
+    const DI di;
+    VI c[3];
+    VF exit[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF p = hn::Add(o[a], hn::Mul(d[a], t));
+      c[a] = hn::ShiftRight<MacrocellGrid::kCellShift>(hn::ConvertTo(di, clamp(p, max_[a])));
+      exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a]);
+    }
+    const VI cell = hn::Add(c[0], hn::Mul(cells_x_, hn::Add(c[1], hn::Mul(cells_y_, c[2]))));
+    const VI byte = hn::And(hn::GatherOffset(di, occupied_, cell), hn::Set(di, 0xff));
+    const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
+    return {hn::RebindMask(df, hn::Eq(byte, hn::Zero(di))), e};
+  }
+
+ private:
+  // clampf(x, 0, max): x < 0 ? 0 : (x > max ? max : x).
+  HWY_INLINE static VF clamp(VF x, VF max) {
+    const DF df;
+    return hn::IfThenElse(hn::Lt(x, hn::Zero(df)), hn::Zero(df), hn::IfThenElse(hn::Gt(x, max), max, x));
+  }
+  HWY_INLINE static VF min_of(VF a, VF b) { return hn::IfThenElse(hn::Lt(a, b), a, b); }
+  // detail::axis_exit.
+  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last) {
+    const DF df;
+    const DI di;
+    const VF size = hn::Set(df, static_cast<float>(MacrocellGrid::kCellSize)), inf = hn::Set(df, INFINITY);
+    const VF up = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, hn::Add(c, hn::Set(di, 1))), size), o), inv);
+    const VF down = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, c), size), o), inv);
+    const VF pos = hn::IfThenElse(hn::RebindMask(df, hn::Eq(c, last)), inf, up);
+    const VF neg = hn::IfThenElse(hn::RebindMask(df, hn::Eq(c, hn::Zero(di))), inf, down);
+    return hn::IfThenElse(hn::Gt(d, hn::Zero(df)), pos, hn::IfThenElse(hn::Lt(d, hn::Zero(df)), neg, inf));
+  }
+
+  const std::int32_t* occupied_;
+  VF max_[3];
+  VI last_[3];
+  VI cells_x_, cells_y_;
+};
+
+// first_sample_at_or_after(t, t0, dt, offset, n) per lane, in double as the scalar one.
+HWY_INLINE VI lane_first_sample(VF t, VF t0, float dt, VF offset, VI n) {
+  const DF df;
+  const DI di;
+#if HWY_TARGET == HWY_SCALAR  // one lane: the scalar function itself
+  (void)df;
+  return hn::Set(di, static_cast<std::int32_t>(dasray::first_sample_at_or_after(
+                         hn::GetLane(t), hn::GetLane(t0), dt, hn::GetLane(offset), hn::GetLane(n))));
+#else
+  const hn::Half<DF> dh;
+  const hn::Half<DI> dhi;
+  const hn::Rebind<double, hn::Half<DF>> dd;
+  using VH = hn::Vec<hn::Half<DF>>;
+  const auto half = [&](VH tv, VH t0v, VH ov, hn::Vec<hn::Half<DI>> nv) {
+    const auto td = hn::PromoteTo(dd, tv), t0d = hn::PromoteTo(dd, t0v), od = hn::PromoteTo(dd, ov);
+    const auto nd = hn::PromoteTo(dd, nv);
+    auto k = hn::Ceil(hn::Sub(hn::Div(hn::Sub(td, t0d), hn::Set(dd, double(dt))), od));
+    k = hn::IfThenElse(hn::Lt(k, hn::Zero(dd)), hn::Zero(dd), hn::IfThenElse(hn::Gt(k, nd), nd, k));
+    return hn::DemoteTo(dhi, k);
+  };
+  const auto lo = half(hn::LowerHalf(dh, t), hn::LowerHalf(dh, t0), hn::LowerHalf(dh, offset), hn::LowerHalf(dhi, n));
+  const auto hi = half(hn::UpperHalf(dh, t), hn::UpperHalf(dh, t0), hn::UpperHalf(dh, offset), hn::UpperHalf(dhi, n));
+  const VI k = hn::Combine(di, hi, lo);
+  return hn::IfThenElse(hn::RebindMask(di, hn::Lt(t, hn::Set(df, INFINITY))), k, n);
+#endif
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dasray::packet
+HWY_AFTER_NAMESPACE();
+
+#endif  // DASRAY_CELL_WALK_INL_H_
