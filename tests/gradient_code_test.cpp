@@ -6,10 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "dasray/gradient_code.h"
 #include "dasray/gradient_table.h"
 #include "dasray/phantom.h"
+#include "dasray/render.h"
+#include "render/packet/gradient_encode.h"
 
 namespace dasray {
 namespace {
@@ -45,6 +48,35 @@ TEST(GradientCode, WorstAngularAndLengthErrorOverRandomGradients) {
   EXPECT_LT(worst, 1.0);        // 8 + 8 bit octahedral with rounding: ~0.9 degrees
   EXPECT_LT(sum / count, 0.4);  // ~0.3 degrees
   EXPECT_LT(worst_length, 1.0 / 32 + 1e-4);  // 4 mantissa bits, rounded
+}
+
+// The table build's SIMD encoder gives the scalar encode's codes bit for bit, on every
+// target the CPU has (AVX-512, AVX2) and the scalar fallback, tails included.
+TEST(GradientCode, SimdEncoderMatchesScalarEncode) {
+  std::mt19937 rng(9);
+  std::normal_distribution<float> n(0, 1);
+  std::uniform_real_distribution<float> e(-3, 16);
+  const int count = 20011;  // not a multiple of any lane count
+  std::vector<float> gx(count), gy(count), gz(count);
+  for (int i = 0; i < count; ++i) {
+    const float s = std::exp2(e(rng));
+    gx[i] = n(rng) * s, gy[i] = n(rng) * s, gz[i] = n(rng) * s;
+    if (i % 97 == 0) gx[i] = gy[i] = gz[i] = 0;  // zero gradients
+    if (i % 89 == 0) gx[i] = gy[i] = 0;          // the poles
+    if (i % 83 == 0) gz[i] = -0.0f;              // the equator, negative zero
+  }
+  int targets = 0;
+  for (const char* target : {"avx512", "avx2", "auto"}) {
+    if (!set_packet_target(target)) continue;
+    std::vector<std::uint32_t> codes(count);
+    packet::encode_gradients(gx.data(), gy.data(), gz.data(), count, 1.0f / 3.0f, codes.data());
+    int differ = 0;
+    for (int i = 0; i < count; ++i) differ += codes[i] != gradient_code::encode(gx[i], gy[i], gz[i], 1.0f / 3.0f);
+    EXPECT_EQ(differ, 0) << target;
+    ++targets;
+  }
+  set_packet_target("auto");
+  EXPECT_GE(targets, 1);
 }
 
 TEST(GradientCode, ZeroAxesAndTinyLengths) {

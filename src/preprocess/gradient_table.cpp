@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "dasray/error.h"
+#include "render/packet/gradient_encode.h"
 
 namespace dasray {
 namespace {
@@ -25,6 +27,16 @@ std::int16_t* allocate_table(std::size_t count) {
   void* p = std::aligned_alloc(kHugePage, bytes);
   if (p) ::madvise(p, bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
   return static_cast<std::int16_t*>(p);
+}
+
+// A row of gradients (x, then y, then z components) to its 3-byte codes.
+void write_codes(const std::vector<float>& g, int n, float inv, std::uint32_t* codes, std::uint8_t* out) {
+  packet::encode_gradients(g.data(), g.data() + n, g.data() + 2 * std::size_t(n), n, inv, codes);
+  for (int i = 0; i < n; ++i) {
+    out[3 * i + 0] = std::uint8_t(codes[i]);
+    out[3 * i + 1] = std::uint8_t(codes[i] >> 8);
+    out[3 * i + 2] = std::uint8_t(codes[i] >> 16);
+  }
 }
 
 }  // namespace
@@ -56,6 +68,9 @@ GradientTable::GradientTable(const Volume& volume, GradientFormat format)
     // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
     // as voxel_gradient(): eq. 10's (hi - lo) / 2 with the indices clamped to the grid.
     tbb::parallel_for(0, nz_, [&](int k) {
+      // The compact codes: a row's gradients first, then encoded in SIMD lanes.
+      std::vector<float> row_g(compact ? std::size_t(3) * nx_ : 0);
+      std::vector<std::uint32_t> row_codes(compact ? nx_ : 0);
       const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, nz_ - 1);
       const float inv_dz = 0.5f;
       for (int j = 0; j < ny_; ++j) {
@@ -72,9 +87,7 @@ GradientTable::GradientTable(const Volume& volume, GradientFormat format)
         const auto store = [&](int i, float gx) {
           const float gy = (float(yp[i]) - float(ym[i])) * inv_dy, gz = (float(zp[i]) - float(zm[i])) * inv_dz;
           if (compact) {
-            const std::uint32_t c = gradient_code::encode(gx, gy, gz, inv);
-            out_codes[3 * i + 0] = std::uint8_t(c), out_codes[3 * i + 1] = std::uint8_t(c >> 8);
-            out_codes[3 * i + 2] = std::uint8_t(c >> 16);
+            row_g[i] = gx, row_g[nx_ + i] = gy, row_g[2 * std::size_t(nx_) + i] = gz;
             return;
           }
           out[3 * i + 0] = quantize(gx * inv);
@@ -83,11 +96,13 @@ GradientTable::GradientTable(const Volume& volume, GradientFormat format)
         };
         if (nx_ == 1) {
           store(0, 0.0f);
+          if (compact) write_codes(row_g, nx_, inv, row_codes.data(), out_codes);
           continue;
         }
         store(0, (float(row[1]) - float(row[0])) * 0.5f);
         for (int i = 1; i < nx_ - 1; ++i) store(i, (float(row[i + 1]) - float(row[i - 1])) * 0.5f);
         store(nx_ - 1, (float(row[nx_ - 1]) - float(row[nx_ - 2])) * 0.5f);
+        if (compact) write_codes(row_g, nx_, inv, row_codes.data(), out_codes);
       }
     });
   });

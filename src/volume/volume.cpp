@@ -1,6 +1,9 @@
 #include "dasray/volume.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -81,10 +84,26 @@ static void check_spacing(Vec3 spacing_mm) {
   }
 }
 
+namespace {
+// Asks for huge pages under a fresh buffer before its first touch, so the zero fill and the
+// reader's writes fault in 2 MiB at a time instead of 4 KiB (512 times fewer faults; they
+// were most of the time of "allocating" a 512^3 volume). Advice only: failure is harmless.
+void advise_huge_pages(std::vector<std::byte>& buffer, std::size_t bytes) {
+  constexpr std::size_t kPage = 4096, kAtLeast = std::size_t(4) << 20;
+  if (bytes < kAtLeast) return;
+  buffer.reserve(bytes);
+  const auto start = (reinterpret_cast<std::uintptr_t>(buffer.data()) + kPage - 1) & ~(kPage - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(buffer.data()) + bytes) & ~(kPage - 1);
+  if (end > start) ::madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+}
+}  // namespace
+
 Volume::Volume(Dims dims, ScalarType type, Vec3 spacing_mm, Vec3 origin_mm)
     : dims_(dims), type_(type), spacing_mm_(spacing_mm), origin_mm_(origin_mm) {
   check_spacing(spacing_mm);
-  bytes_.resize(checked_volume_bytes(dims, type));
+  const std::size_t bytes = checked_volume_bytes(dims, type);
+  advise_huge_pages(bytes_, bytes);
+  bytes_.resize(bytes);
 }
 
 Volume Volume::wrap(Dims dims, ScalarType type, std::span<std::byte> voxels, std::shared_ptr<void> owner,
@@ -118,6 +137,7 @@ Volume::Volume(const Volume& other)
       value_min_(other.value_min_),
       value_max_(other.value_max_) {
   const std::span<const std::byte> source = other.bytes();
+  advise_huge_pages(bytes_, source.size());
   bytes_.assign(source.begin(), source.end());
 }
 
