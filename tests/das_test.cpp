@@ -64,7 +64,7 @@ TEST(Bisection, RespectsAndReportsTheIterationCap) {
 
 TEST(GradientTable, RampIsExactAndTrilinearLookupMatches) {
   const Volume v = make_ramp({12, 10, 8}, 5.0, {1.5, -0.5, 2.0});
-  const GradientTable table(v);
+  const GradientTable table(v, GradientFormat::exact);  // the compact codes: gradient_code_test
   for (Vec3f p : {Vec3f{1, 1, 1}, Vec3f{5.2f, 3.7f, 5.9f}, Vec3f{10, 8, 6}}) {  // interior: exact
     for (Vec3f g : {table.nearest(p), table.trilinear(p)}) {
       EXPECT_NEAR(g.x, 1.5, 1e-3);
@@ -88,7 +88,7 @@ TEST(GradientTable, EveryVoxelMatchesVoxelGradient) {
         v.set_value(i, j, k, double(int(h >> 20) - 2048));
       }
   v.update_range();
-  const GradientTable table(v);
+  const GradientTable table(v, GradientFormat::exact);
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 7; ++j)
       for (int i = 0; i < 9; ++i) {
