@@ -197,10 +197,11 @@ void PyVolume::refresh_locked() {
   cells_.reset();
 }
 
-PyVolume::Prepared PyVolume::prepare(bool need_gradients, bool need_cells) {
+PyVolume::Prepared PyVolume::prepare(bool need_gradients, bool need_cells, GradientFormat format) {
   std::lock_guard lock(mutex_);
   refresh_locked();
-  if (need_gradients && !gradients_) gradients_ = std::make_shared<const GradientTable>(*volume_);
+  if (need_gradients && (!gradients_ || gradients_->format() != format))
+    gradients_ = std::make_shared<const GradientTable>(*volume_, format);
   if (need_cells && !cells_) cells_ = std::make_shared<const MacrocellGrid>(*volume_);
   return {volume_, need_gradients ? gradients_ : nullptr, need_cells ? cells_ : nullptr};
 }

@@ -56,7 +56,8 @@ class PyVolume {
     std::shared_ptr<const GradientTable> gradients;
     std::shared_ptr<const MacrocellGrid> cells;
   };
-  Prepared prepare(bool need_gradients, bool need_cells);
+  // A cached gradient table of the other format is rebuilt in `format`.
+  Prepared prepare(bool need_gradients, bool need_cells, GradientFormat format = GradientFormat::compact);
   // Forget the caches (the user says the voxels changed).
   void modified();
   bool has_cached_gradients() const { return gradients_ != nullptr; }

@@ -106,8 +106,9 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
   Rendering out;
   run_interruptible(
       [&] {
-        const PyVolume::Prepared prepared = volume->prepare(
-            needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip);
+        const PyVolume::Prepared prepared =
+            volume->prepare(needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip,
+                            params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
         cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, prepared.cells, &out.notes);
         const TransferFunction chosen = tf ? *tf : decision.tf;

@@ -68,14 +68,19 @@ def test_other_dtypes_are_copied_to_a_renderable_type():
 def test_zyx_and_xyz_give_the_same_picture():
     zyx = head(48).astype(np.int16)
     spacing = (0.9, 1.1, 1.4)
-    ref = dasray.render(dasray.Volume(zyx, spacing=spacing), mode="das", view="left", size=(64, 64))
+    # The exact gradient table: the compact codes' rounding (< 1 degree) depends on which index
+    # axis is which, and DAS steps follow it, so relabelled axes move a few pixels of DAS.
+    ref = dasray.render(dasray.Volume(zyx, spacing=spacing), mode="das", view="left", size=(64, 64),
+                        exact_gradients=True)
     xyz_c = np.ascontiguousarray(zyx.transpose())  # C-ordered [x, y, z]: stored relabelled
     xyz_f = zyx.transpose()                        # F-ordered [x, y, z]: the same memory as zyx
     for arr in (xyz_c, xyz_f):
         vol = dasray.Volume(arr, axes="xyz", spacing=spacing)
         assert not vol.copied and vol.spacing == spacing
-        r = dasray.render(vol, mode="das", view="left", size=(64, 64))
+        r = dasray.render(vol, mode="das", view="left", size=(64, 64), exact_gradients=True)
         assert psnr(ref.rgb, r.rgb) >= 45
+        compact = dasray.render(vol, mode="das", view="left", size=(64, 64))
+        assert psnr(ref.rgb, compact.rgb) >= 40
     crop = (0, 20, 0, 47, 5, 40)
     a = dasray.render(dasray.Volume(zyx, spacing=spacing), crop=crop, size=(48, 48))
     b = dasray.render(dasray.Volume(xyz_c, axes="xyz", spacing=spacing), crop=crop, size=(48, 48))
