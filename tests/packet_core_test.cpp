@@ -29,13 +29,14 @@ Volume noisy_volume(ScalarType type, Dims dims, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> noise(-150, 150);
   const double base = type == ScalarType::int16 ? -1000 : 0;
+  const double scale = type == ScalarType::uint8 ? 0.1 : 1;  // uint8: the same shapes in 0..255
   for (std::int64_t k = 0; k < dims.z; ++k)
     for (std::int64_t j = 0; j < dims.y; ++j)
       for (std::int64_t i = 0; i < dims.x; ++i) {
         const double x = (i - dims.x / 2.0) / dims.x, y = (j - dims.y / 2.0) / dims.y, z = (k - dims.z / 2.0) / dims.z;
         const double r2 = x * x + y * y + z * z;
         const double blob = r2 < 0.12 ? 2200 * (0.12 - r2) / 0.12 : 0;
-        v.set_value(i, j, k, base + blob + (r2 < 0.2 ? noise(rng) : 0) + (i == 0 || k == dims.z - 1 ? 1800 : 0));
+        v.set_value(i, j, k, base + scale * (blob + (r2 < 0.2 ? noise(rng) + 150 : 0) + (i == 0 || k == dims.z - 1 ? 1800 : 0)));
       }
   v.update_range();
   return v;
@@ -106,12 +107,13 @@ void compare_random_views(const char* target, int expected_lanes) {
   ASSERT_EQ(packet_core_lanes(), expected_lanes);
   std::mt19937 rng(12 + expected_lanes);
   int compared = 0;
-  for (ScalarType type : {ScalarType::int16, ScalarType::uint16}) {
+  for (ScalarType type : {ScalarType::int16, ScalarType::uint16, ScalarType::uint8}) {
     const Volume v = noisy_volume(type, {37, 29, 23}, 7u + unsigned(type));
+    const float top = type == ScalarType::uint8 ? 240 : 2400;
     const TransferFunction tf = type == ScalarType::int16
                                     ? ramp_tf()
-                                    : TransferFunction({{0, {0, 0, 0, 0}}, {400, {0.5f, 0.7f, 0.9f, 0.1f}},
-                                                        {2400, {1, 1, 1, 0.8f}}});
+                                    : TransferFunction({{0, {0, 0, 0, 0}}, {top / 6, {0.5f, 0.7f, 0.9f, 0.1f}},
+                                                        {top, {1, 1, 1, 0.8f}}});
     for (int view = 0; view < 24; ++view) {
       const RenderParams p = random_params(rng, v);
       set_packet_core(true);
@@ -124,7 +126,7 @@ void compare_random_views(const char* target, int expected_lanes) {
       compared += scalar.stats.samples > 0;
     }
   }
-  EXPECT_GE(compared, 30) << "too few views met the volume";
+  EXPECT_GE(compared, 45) << "too few views met the volume";
   std::printf("%s (%d lanes): %d random views that met the volume, bit-identical to the scalar path\n", target,
               expected_lanes, compared);
 }

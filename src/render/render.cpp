@@ -165,9 +165,10 @@ template <class Field>
 struct IsPacketField : std::false_type {};
 template <class T>
 struct IsPacketField<VoxelField<T, Filter::trilinear>>
-    : std::bool_constant<std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>> {};
+    : std::bool_constant<std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
+                         std::is_same_v<T, std::uint8_t>> {};
 
-// "Packet core only for what it knows": the fixed, das and das-iso modes on 16-bit voxels,
+// "Packet core only for what it knows": the fixed, das and das-iso modes on 8- and 16-bit voxels,
 // trilinear, shaded from the gradient table or unshaded, no distance weights, DAS with the
 // nearest step gradient; and MIP on the same voxels; all within 32-bit gather offsets.
 // Anything else (other modes, options added later) stays on the scalar per-ray path.
@@ -176,7 +177,8 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
                       const GradientTable* gradients, packet::FixedScene* scene) {
   if constexpr (IsPacketField<Field>::value) {
     const auto& g = field.grid;
-    const bool fits = g.nx >= 2 && std::int64_t(g.nx) * g.ny * g.nz < (std::int64_t(1) << 31) / 6;
+    const std::int64_t voxels = std::int64_t(g.nx) * g.ny * g.nz;
+    const bool fits = g.nx >= 2 && voxels >= 4 && voxels < (std::int64_t(1) << 31) / 6;
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
     // Bricks of a sort-last render and gradient-magnitude opacity have their own scalar loops.
     if (p.brick || ctx.gradient_opacity) return false;
@@ -198,6 +200,7 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     scene->first_hit = p.mode == RenderMode::das_iso;
     scene->volume = &volume;
     scene->gradient_table = table;
+    scene->voxel_bytes = static_cast<int>(sizeof(*g.voxels));
     return true;
   }
   return false;

@@ -232,7 +232,7 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     // The next sample: its value and the gradient of the step after, fetched together.
     const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
     const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
-    const VF vn = grid.value<Signed>(grid.locate(pnx, pny, pnz));
+    const VF vn = grid.value<T>(grid.locate(pnx, pny, pnz));
     const Gradient gn = grid.nearest_gradient(pnx, pny, pnz);
     const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
 
@@ -280,7 +280,8 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
 }
 
 void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
-  if (scene.is_signed) MarchDasT<true, std::int16_t>(scene, batch, out);
+  if (scene.voxel_bytes == 1) MarchDasT<false, std::uint8_t>(scene, batch, out);
+  else if (scene.is_signed) MarchDasT<true, std::int16_t>(scene, batch, out);
   else MarchDasT<false, std::uint16_t>(scene, batch, out);
 }
 

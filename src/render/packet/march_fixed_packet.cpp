@@ -158,7 +158,7 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
   }
 }
 
-template <bool Signed, bool Mip>
+template <class T, bool Mip>
 void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const DF df;
   const DI di;
@@ -208,7 +208,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     const VF pz = hn::Add(hn::Load(df, s.oz), hn::Mul(hn::Load(df, s.dz), t));
 
     const Cell cell = grid.locate(px, py, pz);
-    const VF value = grid.value<Signed>(cell);
+    const VF value = grid.value<T>(cell);
     if constexpr (Mip) {  // march_mip: the running maximum, nothing else
       const VF v_max = hn::Load(df, s.tau);
       hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
@@ -254,14 +254,16 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   }
 }
 
+template <bool Mip>
+void MarchVoxels(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
+  if (scene.voxel_bytes == 1) MarchT<std::uint8_t, Mip>(scene, batch, out);
+  else if (scene.is_signed) MarchT<std::int16_t, Mip>(scene, batch, out);
+  else MarchT<std::uint16_t, Mip>(scene, batch, out);
+}
+
 void March(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
-  if (scene.mip) {
-    if (scene.is_signed) MarchT<true, true>(scene, batch, out);
-    else MarchT<false, true>(scene, batch, out);
-  } else {
-    if (scene.is_signed) MarchT<true, false>(scene, batch, out);
-    else MarchT<false, false>(scene, batch, out);
-  }
+  if (scene.mip) MarchVoxels<true>(scene, batch, out);
+  else MarchVoxels<false>(scene, batch, out);
 }
 
 int LaneCount() { return static_cast<int>(hn::Lanes(DF())); }

@@ -5,7 +5,7 @@
 // the others. What it marches is a pure function of each ray, so the image does not depend
 // on the lane a ray ran in, the thread or the tile order.
 //
-// It knows the fixed-step composite mode (int16/uint16 voxels, trilinear, shading from the
+// It knows the fixed-step composite mode (uint8/int16/uint16 voxels, trilinear, shading from the
 // gradient table or none, no distance weights), MIP and DAS / das-iso (the same voxels, the
 // nearest step gradient); render() keeps every other case on the scalar per-ray path, the
 // tested reference.
@@ -54,6 +54,7 @@ struct FixedScene {
   bool first_hit = false;  // das-iso
   const Volume* volume = nullptr;
   const GradientTable* gradient_table = nullptr;
+  int voxel_bytes = 2;  // 1: uint8 voxels; 2: int16 / uint16 (is_signed)
 };
 
 // Whether a SIMD target the packet core was built for (AVX2, AVX-512) runs on this CPU.

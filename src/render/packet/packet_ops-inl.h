@@ -10,6 +10,7 @@
 #endif
 
 #include <cstdint>
+#include <type_traits>
 
 #include <hwy/highway.h>
 
@@ -76,8 +77,8 @@ class Grid {
     }
     stride_y_ = hn::Set(di, sc.nx);
     stride_z_ = hn::Set(di, sc.nx * sc.ny);
-    vox_oy_ = hn::Set(di, 2 * step[1] * sc.nx);
-    vox_oz_ = hn::Set(di, 2 * step[2] * sc.nx * sc.ny);
+    vox_oy_ = hn::Set(di, sc.voxel_bytes * step[1] * sc.nx);
+    vox_oz_ = hn::Set(di, sc.voxel_bytes * step[2] * sc.nx * sc.ny);
     grad_ox_ = hn::Set(di, 6 * step[0]);
     grad_oy_ = hn::Set(di, 6 * step[1] * sc.nx);
     grad_oz_ = hn::Set(di, 6 * step[2] * sc.nx * sc.ny);
@@ -101,15 +102,25 @@ class Grid {
   }
 
   // sample_trilinear: four 32-bit gathers, each a pair of x-neighbours, then seven lerps.
-  template <bool Signed>
+  // T is the voxel type (uint8_t, int16_t, uint16_t).
+  template <class T>
   HWY_INLINE VF value(const Cell& c) const {
     const DI di;
-    const VI bytes = hn::ShiftLeft<1>(c.index);
     VF a0, a1, b0, b1, c0, c1, d0, d1;
-    unpack<Signed>(hn::GatherOffset(di, voxels_, bytes), &a0, &a1);
-    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
-    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
-    unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
+    if constexpr (sizeof(T) == 1) {
+      const VI bytes = c.index;
+      pair8(bytes, &a0, &a1);
+      pair8(hn::Add(bytes, vox_oy_), &b0, &b1);
+      pair8(hn::Add(bytes, vox_oz_), &c0, &c1);
+      pair8(hn::Add(bytes, hn::Add(vox_oy_, vox_oz_)), &d0, &d1);
+    } else {
+      constexpr bool Signed = std::is_signed_v<T>;
+      const VI bytes = hn::ShiftLeft<1>(c.index);
+      unpack<Signed>(hn::GatherOffset(di, voxels_, bytes), &a0, &a1);
+      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
+      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
+      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
+    }
     return lerp(lerp(lerp(a0, a1, c.u), lerp(b0, b1, c.u), c.v), lerp(lerp(c0, c1, c.u), lerp(d0, d1, c.u), c.v),
                 c.w);
   }
@@ -165,6 +176,20 @@ class Grid {
   }
 
  private:
+  // The uint8 pair (v[off], v[off + 1]) as floats. The 32-bit read starts 2 bytes early (so it
+  // ends at v[off + 1] and never runs past the volume), or at 0 for off < 2 (the render
+  // keeps volumes of fewer than 4 voxels on the scalar path).
+  HWY_INLINE void pair8(VI off, VF* lo, VF* hi) const {
+    const DF df;
+    const DI di;
+    const DU du;
+    const VI base = hn::Max(hn::Sub(off, hn::Set(di, 2)), hn::Zero(di));
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(off, base)));
+    const VI word = hn::BitCast(di, hn::BitCast(du, hn::GatherOffset(di, voxels_, base)) >> shift);
+    *lo = hn::ConvertTo(df, hn::And(word, hn::Set(di, 0xff)));
+    *hi = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(word), hn::Set(di, 0xff)));
+  }
+
   // gradient_code::decode of the low 3 bytes of each lane's word (in length units).
   HWY_INLINE static void decode(VI word, Gradient* g) {
     const DF df;
