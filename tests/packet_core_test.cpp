@@ -1,7 +1,8 @@
 // The packet core (src/render/packet/) against the scalar per-ray path, its reference: the
 // same image, bit for bit (tolerance 0), and the same sample counts, on both SIMD widths, on
 // random views that graze the volume's faces, with crop boxes, clip planes, jitter, shading
-// on and off, skipping on and off and 16-bit volumes of both signs. Modes the core does not
+// on and off, skipping on and off, both gradient formats (exact int16 x 3, compact codes) and
+// 16-bit volumes of both signs. Modes the core does not
 // know must fall back to the scalar path.
 #include <gtest/gtest.h>
 
@@ -28,13 +29,14 @@ Volume noisy_volume(ScalarType type, Dims dims, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> noise(-150, 150);
   const double base = type == ScalarType::int16 ? -1000 : 0;
+  const double scale = type == ScalarType::uint8 ? 0.1 : 1;  // uint8: the same shapes in 0..255
   for (std::int64_t k = 0; k < dims.z; ++k)
     for (std::int64_t j = 0; j < dims.y; ++j)
       for (std::int64_t i = 0; i < dims.x; ++i) {
         const double x = (i - dims.x / 2.0) / dims.x, y = (j - dims.y / 2.0) / dims.y, z = (k - dims.z / 2.0) / dims.z;
         const double r2 = x * x + y * y + z * z;
         const double blob = r2 < 0.12 ? 2200 * (0.12 - r2) / 0.12 : 0;
-        v.set_value(i, j, k, base + blob + (r2 < 0.2 ? noise(rng) : 0) + (i == 0 || k == dims.z - 1 ? 1800 : 0));
+        v.set_value(i, j, k, base + scale * (blob + (r2 < 0.2 ? noise(rng) + 150 : 0) + (i == 0 || k == dims.z - 1 ? 1800 : 0)));
       }
   v.update_range();
   return v;
@@ -65,6 +67,7 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
   p.termination_opacity = 0.9 + u(rng) * 0.099;
   p.empty_space_skipping = u(rng) < 0.7;
   p.shading.enabled = u(rng) < 0.8;
+  p.exact_gradients = u(rng) < 0.35;  // both gradient formats, each with its own scalar reference
   const double m = u(rng);
   p.mode = m < 0.15 ? RenderMode::mip : (m < 0.45 ? RenderMode::das : (m < 0.6 ? RenderMode::das_iso : RenderMode::fixed));
   p.threads = 2;
@@ -104,12 +107,13 @@ void compare_random_views(const char* target, int expected_lanes) {
   ASSERT_EQ(packet_core_lanes(), expected_lanes);
   std::mt19937 rng(12 + expected_lanes);
   int compared = 0;
-  for (ScalarType type : {ScalarType::int16, ScalarType::uint16}) {
+  for (ScalarType type : {ScalarType::int16, ScalarType::uint16, ScalarType::uint8}) {
     const Volume v = noisy_volume(type, {37, 29, 23}, 7u + unsigned(type));
+    const float top = type == ScalarType::uint8 ? 240 : 2400;
     const TransferFunction tf = type == ScalarType::int16
                                     ? ramp_tf()
-                                    : TransferFunction({{0, {0, 0, 0, 0}}, {400, {0.5f, 0.7f, 0.9f, 0.1f}},
-                                                        {2400, {1, 1, 1, 0.8f}}});
+                                    : TransferFunction({{0, {0, 0, 0, 0}}, {top / 6, {0.5f, 0.7f, 0.9f, 0.1f}},
+                                                        {top, {1, 1, 1, 0.8f}}});
     for (int view = 0; view < 24; ++view) {
       const RenderParams p = random_params(rng, v);
       set_packet_core(true);
@@ -117,11 +121,12 @@ void compare_random_views(const char* target, int expected_lanes) {
       set_packet_core(false);
       const RenderResult scalar = render(v, tf, p);
       expect_same(packet, scalar, std::string(target) + " view " + std::to_string(view) + " mode " +
-                                      std::to_string(int(p.mode)) + " type " + std::string(scalar_name(type)));
+                                      std::to_string(int(p.mode)) + " type " + std::string(scalar_name(type)) +
+                                      (p.exact_gradients ? " exact" : " compact"));
       compared += scalar.stats.samples > 0;
     }
   }
-  EXPECT_GE(compared, 30) << "too few views met the volume";
+  EXPECT_GE(compared, 45) << "too few views met the volume";
   std::printf("%s (%d lanes): %d random views that met the volume, bit-identical to the scalar path\n", target,
               expected_lanes, compared);
 }
