@@ -58,6 +58,8 @@ struct ClipPlane {
   double d = 0;
 };
 
+class LabelScene;
+
 struct RenderParams {
   RenderMode mode = RenderMode::fixed;
   Filter filter = Filter::trilinear;
@@ -98,6 +100,9 @@ struct RenderParams {
   // (brick.h says what is exact). Renders it on the scalar path; of the global-lattice modes
   // only fixed skips empty space (with the brick's own macrocells).
   std::optional<BrickRegion> brick;
+  // Label surfaces (include/dasray/label_map.h) on the volume's grid, drawn inside the scan's
+  // compositing (fixed mode; a transparent TF shows them alone). nullptr: none. Not owned.
+  const LabelScene* labels = nullptr;
 };
 
 // Time per stage, in milliseconds of wall time. sampling and drawing are summed over the

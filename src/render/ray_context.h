@@ -9,6 +9,7 @@
 namespace dasray {
 
 class GradientTable;
+struct LabelMarch;
 
 // A ray transformed into index space: p_index(t) = origin + direction * t, t in world mm.
 struct IndexRay {
@@ -59,6 +60,8 @@ struct RayContext {
   const TransferFunction* gradient_opacity = nullptr;
   // gradient_world = world_from_index_gradient * gradient_index (direction / spacing).
   Mat3 world_from_index_gradient;
+  // Label surfaces drawn with the scan (march_labels.h); nullptr: none.
+  const LabelMarch* labels = nullptr;
 };
 
 // The opacity weight of a sample at depth t_mm past the entry t0_mm (1 without weighting).

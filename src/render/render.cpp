@@ -23,6 +23,7 @@
 #include "brick_march.h"
 #include "march_das.h"
 #include "march_gradient_opacity.h"
+#include "march_labels.h"
 #include "march_projection.h"
 #include "packet/packet_batch.h"
 #include "ray_clip.h"
@@ -179,7 +180,7 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     const bool fits = g.nx >= 2 && std::int64_t(g.nx) * g.ny * g.nz < (std::int64_t(1) << 31) / 6;
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
     // Bricks of a sort-last render and gradient-magnitude opacity have their own scalar loops.
-    if (p.brick || ctx.gradient_opacity) return false;
+    if (p.brick || ctx.gradient_opacity || ctx.labels) return false;
     const bool mip = p.mode == RenderMode::mip, das = is_das(p.mode);
     const bool table_shading = !ctx.shading.enabled || ctx.shading_table != nullptr;
     if (!mip && !table_shading) return false;
@@ -288,7 +289,8 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           out = march_brick(field, ctx, ray, view, float(t_enter), float(t_exit), offset, p.mode, &counters);
         } else switch (p.mode) {
           case RenderMode::fixed:
-            out = ctx.gradient_opacity
+            out = ctx.labels ? march_fixed_labels(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
+                  : ctx.gradient_opacity
                       ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
                       : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
@@ -416,6 +418,18 @@ CellSkipper make_skipper(const MacrocellGrid& grid, const CellOccupancy& occupan
           float(d.x - 1), float(d.y - 1), float(d.z - 1)};
 }
 
+// Label surfaces are drawn by the fixed mode's per-ray loop, on the volume's own grid.
+void check_labels(const LabelScene& labels, const Volume& volume, const RenderParams& p) {
+  const Dims l = labels.dims(), v = volume.dims();
+  if (!(l == v))
+    throw Error(ErrorKind::argument, "labels: grid " + std::to_string(l.x) + "x" + std::to_string(l.y) + "x" +
+                                         std::to_string(l.z) + " is not the volume's " + std::to_string(v.x) + "x" +
+                                         std::to_string(v.y) + "x" + std::to_string(v.z) + " (labels_on_grid first)");
+  if (p.mode != RenderMode::fixed)
+    throw Error(ErrorKind::unsupported, "labels: drawn in the fixed (composite) mode only");
+  if (p.brick) throw Error(ErrorKind::unsupported, "labels: not drawn in sort-last bricks");
+}
+
 }  // namespace
 
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
@@ -469,6 +483,12 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     }
     occupancy = CellOccupancy(*cells, table, rule);
     ctx.skipper = make_skipper(*cells, occupancy, *source);
+  }
+  std::optional<LabelMarch> label_march;
+  if (params.labels) {
+    check_labels(*params.labels, *source, params);
+    label_march.emplace(*params.labels, ctx);
+    ctx.labels = &*label_march;
   }
   const double preprocess_ms = ms_since(start);
   // DAS bricks march in the brick's own index space: the crop box moves with it.
