@@ -22,6 +22,7 @@
 #include "dasray/smooth.h"
 #include "dasray/render.h"
 #include "render_job.h"
+#include "label_options.h"
 #include "render_request.h"
 #include "render_settings.h"
 #include "view_presets.h"
@@ -52,6 +53,7 @@ struct RenderOptions {
   bool angles_given = false;    // --azimuth, --elevation or --view given: keep the user's view
   bool mode_given = false, filter_given = false;  // --mode / --filter given: they beat a preset's
   RenderParams params;
+  LabelOptions labels;  // --labels ...: dasray render only (not the server's or Python's requests)
 };
 
 std::pair<int, int> parse_size(const std::string& text) {
@@ -193,6 +195,7 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
     // no rank of dasray-mpi holds: it frames the box and takes presets as given.
     if (!o.json && o.fit == "content")
       std::fprintf(stderr, "dasray: framing the volume's box (--fit content needs the whole volume on one rank)\n");
+    if (o.labels.given()) throw Error(ErrorKind::unsupported, "--labels: not drawn by dasray-mpi");
     return runner(RenderJob{o.source, o.tf, o.params, o.mode, o.output, o.float_output, o.json});
   }
   // What the defaults chose: one line each on stderr, or with --json the "notes" array (so
@@ -213,8 +216,9 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
   const RenderDecision d = decide_render(o, o.params, volume, &medical, nullptr, note);
-  const TransferFunction& tf = d.tf;
-  const RenderParams& p = d.params;
+  const LabelRender labelled = o.labels.prepare(volume, d.params, d.tf, o.json);
+  const TransferFunction& tf = labelled.tf;
+  const RenderParams& p = labelled.params;
   const RenderResult result = render(volume, tf, p, d.smooth_gradients.get(), d.cells.get());
   const bool empty = image_is_empty(result.image);
   if (empty)
@@ -321,6 +325,7 @@ void add_render_command(CLI::App& app, Action& action, RenderRunner runner) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a volume to a PNG");
   add_render_options(cmd, o.get());
+  o->labels.add_render_options(*cmd);
   cmd->callback([o, cmd, &action, runner] {
     note_what_was_given(*cmd, o.get());
     action = [o, runner] { return run_render(*o, runner); };

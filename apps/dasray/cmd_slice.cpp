@@ -8,6 +8,7 @@
 
 #include "clip_options.h"
 #include "commands.h"
+#include "label_options.h"
 #include "dasray/error.h"
 #include "dasray/reslice.h"
 #include "render_settings.h"
@@ -29,6 +30,7 @@ struct SliceOptions {
   double slab_mm = 0, pixel_mm = 0;
   double window = 0, level = 0;
   bool json = false;
+  LabelOptions labels;  // --labels: an overlay with outlines
 };
 
 SliceOrientation parse_orientation(const std::string& name) {
@@ -80,7 +82,10 @@ int run_slice(const SliceOptions& o) {
   params.slab_mode = parse_slab_mode(o.slab_mode);
   const SliceImage slice = reslice(volume, plane, params);
   const WindowLevel wl = choose_window(o, volume, info);
-  write_png(o.output, window_level(slice, wl.width, wl.center));
+  const Image8 grey = window_level(slice, wl.width, wl.center);
+  write_png(o.output, o.labels.given() ? overlay_labels(grey, slice, o.labels.load(), o.labels.load_colors(),
+                                                        o.labels.fill_opacity)
+                                       : grey);
   if (o.json) {
     const nlohmann::json j = {{"output", o.output},
                               {"plane", o.plane},
@@ -129,6 +134,7 @@ void add_slice_command(CLI::App& app, Action& action) {
   cmd->add_option("--level", o->level, "Window centre (data units)");
   cmd->add_option("-o,--output", o->output, "Output PNG (8-bit grey)");
   cmd->add_flag("--json", o->json, "Print the slice geometry as JSON");
+  o->labels.add_slice_options(*cmd);
   cmd->callback([o, &action] { action = [o] { return run_slice(*o); }; });
 }
 
