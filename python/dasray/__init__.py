@@ -93,7 +93,7 @@ def read(path, **reader_options):
     return _dasray._read(_arguments(reader_options, known) + ["--", _os.fspath(path)])
 
 
-def render(volume, tf=None, **options):
+def render(volume, tf=None, labels=None, label_colors=None, labels_only=False, label_smoothing=1.0, **options):
     """Renders `volume` (a Volume, or a 3-D numpy array taken as [z, y, x]) to a Rendering.
 
     tf: None (the CLI's choice: `preset`, `window`/`level`, else ct-bone for HU data and gray
@@ -103,9 +103,21 @@ def render(volume, tf=None, **options):
     ny, nz, d) in LPS mm, threads=0, no_jitter=True. Same defaults, same checks (ValueError
     with the CLI's message). The GIL is released while rendering; Ctrl-C stops the render
     within a tile and raises KeyboardInterrupt.
+    labels: a label map (a Volume, or an integer [z, y, x] array on the volume's grid) drawn as
+    smooth per-label surfaces inside the scan (fixed mode; docs/LABELS.md); label_colors: an
+    ITK-SNAP label description or Slicer .ctbl file (default palette without); labels_only:
+    the labels alone; label_smoothing: the indicator's Gaussian sigma in voxels.
     """
     if not isinstance(volume, Volume):
         volume = Volume(_np.asanyarray(volume))
+    if labels is not None and not isinstance(labels, Volume):
+        array = _np.asanyarray(labels)
+        if array.dtype not in (_np.uint8, _np.uint16, _np.int16):
+            if array.size and (array.min() < 0 or array.max() > 65535 or not _np.all(array == _np.round(array))):
+                raise ValueError("labels: expected integer labels 0..65535")
+            array = array.astype(_np.uint16)
+        labels = Volume(array, axes=volume.axes, spacing=volume.spacing, origin=volume.origin,
+                        direction=volume.direction)
     size = options.get("size")
     if size is not None and not isinstance(size, str):
         try:
@@ -120,7 +132,9 @@ def render(volume, tf=None, **options):
         if "tf" in options:
             raise ValueError("tf given twice")
         options["tf"] = tf
-    return _dasray._render(volume, _arguments(options, _FLAGS), tf_object)
+    colors = None if label_colors is None else _os.fspath(label_colors)
+    return _dasray._render(volume, _arguments(options, _FLAGS), tf_object, labels, colors, bool(labels_only),
+                           float(label_smoothing))
 
 
 # --- Pythonic extras on the compiled classes -------------------------------------------------

@@ -16,6 +16,7 @@
 #include "bindings.h"
 #include "dasray/first_picture.h"
 #include "dasray/image.h"
+#include "dasray/label_map.h"
 #include "dasray/render.h"
 #include "py_volume.h"
 #include "render_request.h"
@@ -96,8 +97,17 @@ void run_interruptible(Work&& work, std::atomic<bool>& cancel) {
   if (error) std::rethrow_exception(error);
 }
 
+// A label map to draw with the scan (include/dasray/label_map.h): the labels volume on any grid
+// in the same patient space, an optional colour table file, labels alone or fused.
+struct LabelRequest {
+  std::shared_ptr<PyVolume> labels;
+  std::optional<std::string> colors;
+  bool only = false;
+  double smoothing_voxels = 1.0;
+};
+
 Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std::string> args,
-                        std::optional<TransferFunction> tf) {
+                        std::optional<TransferFunction> tf, const LabelRequest& label_request) {
   cli::RenderRequest request = cli::parse_render_request(std::move(args));
   RenderParams& params = request.params;
   if (params.crop) params.crop = volume->to_storage(*params.crop);
@@ -110,11 +120,22 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
             needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip);
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
         cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, prepared.cells, &out.notes);
-        const TransferFunction chosen = tf ? *tf : decision.tf;
+        std::optional<LabelScene> labels;
+        if (label_request.labels) {
+          const PyVolume::Prepared l = label_request.labels->prepare(false, false);
+          labels.emplace(labels_on_grid(*l.volume, *prepared.volume),
+                         label_request.colors ? read_label_colors(*label_request.colors) : LabelColors{},
+                         LabelSurfaceParams{label_request.smoothing_voxels});
+          decision.params.labels = &*labels;
+        } else if (label_request.only) {
+          throw Error(ErrorKind::argument, "labels_only needs labels");
+        }
+        const TransferFunction chosen = label_request.only ? transparent_transfer_function() : tf ? *tf : decision.tf;
         const GradientTable* gradients =
             decision.smooth_gradients ? decision.smooth_gradients.get() : prepared.gradients.get();
         const MacrocellGrid* cells = decision.cells ? decision.cells.get() : prepared.cells.get();
         RenderResult result = render(*prepared.volume, chosen, decision.params, gradients, cells);
+        decision.params.labels = nullptr;  // the scene dies with this scope
         params = decision.params;
         out.image = std::move(result.image);
         out.depth_mm = std::move(result.depth_mm);
@@ -194,7 +215,16 @@ void bind_render(py::module_& m) {
       .def_property_readonly("stats", &stats_dict)
       .def_property_readonly("width", [](const Rendering& r) { return r.image.width; })
       .def_property_readonly("height", [](const Rendering& r) { return r.image.height; });
-  m.def("_render", &render_volume, py::arg("volume"), py::arg("args"), py::arg("tf") = py::none());
+  m.def(
+      "_render",
+      [](const std::shared_ptr<PyVolume>& volume, std::vector<std::string> args, std::optional<TransferFunction> tf,
+         std::shared_ptr<PyVolume> labels, std::optional<std::string> label_colors, bool labels_only,
+         double label_smoothing) {
+        return render_volume(volume, std::move(args), std::move(tf),
+                             LabelRequest{std::move(labels), std::move(label_colors), labels_only, label_smoothing});
+      },
+      py::arg("volume"), py::arg("args"), py::arg("tf") = py::none(), py::arg("labels") = py::none(),
+      py::arg("label_colors") = py::none(), py::arg("labels_only") = false, py::arg("label_smoothing") = 1.0);
   m.def("_render_options", [] {
     py::list out;
     for (const cli::RenderOptionInfo& info : cli::render_option_infos())
