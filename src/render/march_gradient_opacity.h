@@ -23,6 +23,33 @@ inline float gradient_opacity_factor(const RayContext& ctx, Vec3f g) {
   return ctx.gradient_opacity->gradient_factor(std::sqrt(len2));
 }
 
+// Classifies, shades and composites the sample at t standing for a segment `length` long (the
+// gradient factor applied when the TF has one) and adds its optical depth to *tau. Shared with
+// march_labels.h, whose scan samples are these.
+template <class Field>
+void composite_scan_sample(const Field& field, const RayContext& ctx, const IndexRay& ray, const ShadingRay& view,
+                           float t, float t0, float length, PixelOut* out, float* tau) {
+  const Vec3f p = ray.at(t);
+  const std::uint32_t e = ctx.table->index(field.value(p));
+  const Rgba& entry = ctx.table->entries[e];
+  if (entry.a <= 0.0f) return;
+  const Vec3f g = shading_gradient(field, ctx, p);
+  const float factor = ctx.gradient_opacity ? gradient_opacity_factor(ctx, g) : 1.0f;
+  if (factor <= 0.0f) return;
+  float sigma = entry.a, alpha;
+  if (factor == 1.0f) {
+    alpha = length == ctx.step_mm ? ctx.nominal_alpha[e] : 1.0f - std::exp(-entry.a * length / ctx.voxel_mm);
+  } else {
+    // The per-voxel opacity scaled, then corrected for the segment as any opacity is.
+    const float a = factor * (1.0f - std::exp(-entry.a));
+    sigma = -std::log1p(-a);
+    alpha = 1.0f - std::exp(-sigma * length / ctx.voxel_mm);
+  }
+  const float weight = depth_weight(ctx, t, t0);
+  composite_over(&out->color, shade(ctx, entry, g, view), alpha * weight);
+  *tau += ctx.distance_weighted ? optical_depth_mm(ctx, sigma, length, weight) : sigma * length;
+}
+
 template <class Field>
 PixelOut march_fixed_gradient_opacity(const Field& field, const RayContext& ctx, const IndexRay& ray,
                                       const ShadingRay& view, float t0, float t1, float offset, RayCounters* counters) {
@@ -30,7 +57,6 @@ PixelOut march_fixed_gradient_opacity(const Field& field, const RayContext& ctx,
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
   if (n <= 0) return out;
-  const TfTable& table = *ctx.table;
   const RayInverse inverse(ray);
   const std::uint64_t c0 = stage_ticks();
   float tau = 0;
@@ -51,25 +77,7 @@ PixelOut march_fixed_gradient_opacity(const Field& field, const RayContext& ctx,
     }
     ++k;
     ++samples;
-    const Vec3f p = ray.at(t);
-    const std::uint32_t e = table.index(field.value(p));
-    const Rgba& entry = table.entries[e];
-    if (entry.a <= 0.0f) continue;
-    const Vec3f g = shading_gradient(field, ctx, p);
-    const float factor = gradient_opacity_factor(ctx, g);
-    if (factor <= 0.0f) continue;
-    float sigma = entry.a, alpha;
-    if (factor == 1.0f) {
-      alpha = length == dt ? ctx.nominal_alpha[e] : 1.0f - std::exp(-entry.a * length / ctx.voxel_mm);
-    } else {
-      // The per-voxel opacity scaled, then corrected for the segment as any opacity is.
-      const float a = factor * (1.0f - std::exp(-entry.a));
-      sigma = -std::log1p(-a);
-      alpha = 1.0f - std::exp(-sigma * length / ctx.voxel_mm);
-    }
-    const float weight = depth_weight(ctx, t, t0);
-    composite_over(&out.color, shade(ctx, entry, g, view), alpha * weight);
-    tau += ctx.distance_weighted ? optical_depth_mm(ctx, sigma, length, weight) : sigma * length;
+    composite_scan_sample(field, ctx, ray, view, t, t0, length, &out, &tau);
     opaque = tau >= ctx.termination_depth_mm;
   }
   const std::uint64_t c1 = stage_ticks();

@@ -107,7 +107,6 @@ PixelOut march_fixed_labels(const Field& field, const RayContext& ctx, const Ind
   const float dt = ctx.step_mm;
   const std::int64_t n = static_cast<std::int64_t>(std::ceil((t1 - t0) / dt));
   if (n <= 0) return out;
-  const TfTable& table = *ctx.table;
   const RayInverse inverse(ray);
   const std::uint64_t c0 = stage_ticks();
   float level_prev[LabelScene::kMaxSurfaces];
@@ -144,22 +143,7 @@ PixelOut march_fixed_labels(const Field& field, const RayContext& ctx, const Ind
     surfaces_up_to(t);
     if (cell_empty || opaque) continue;
     ++samples;
-    const Vec3f p = ray.at(t);
-    const std::uint32_t e = table.index(field.value(p));
-    const Rgba& entry = table.entries[e];
-    if (entry.a <= 0.0f) continue;
-    const Vec3f g = shading_gradient(field, ctx, p);
-    float sigma = entry.a;
-    if (ctx.gradient_opacity) {
-      const float factor = gradient_opacity_factor(ctx, g);
-      if (factor <= 0.0f) continue;
-      sigma = factor == 1.0f ? sigma : -std::log1p(-factor * (1.0f - std::exp(-entry.a)));
-    }
-    const float alpha = sigma == entry.a && length == dt ? ctx.nominal_alpha[e]
-                                                         : 1.0f - std::exp(-sigma * length / ctx.voxel_mm);
-    const float weight = depth_weight(ctx, t, t0);
-    composite_over(&out.color, shade(ctx, entry, g, view), alpha * weight);
-    tau += ctx.distance_weighted ? optical_depth_mm(ctx, sigma, length, weight) : sigma * length;
+    composite_scan_sample(field, ctx, ray, view, t, t0, length, &out, &tau);
     opaque = tau >= ctx.termination_depth_mm;
   }
   if (!opaque) surfaces_up_to(t1);  // crossings between the last sample and the exit
