@@ -67,12 +67,13 @@ LabelStyle parse_itksnap(const std::string& line, const LineReader& in) {
   return s;
 }
 
-// `IDX NAME R G B A` (0..255); Slicer writes names without spaces.
+// `IDX NAME R G B A` (0..255); Slicer writes names without spaces (underscores instead).
 LabelStyle parse_slicer(const std::string& line, const LineReader& in) {
   std::istringstream fields(line);
   std::vector<std::string> t;
   for (std::string s; fields >> s;) t.push_back(s);
-  if (t.size() != 6) in.fail("fields", std::to_string(t.size()), "6: IDX NAME R G B A (Slicer) or an ITK-SNAP line");
+  // Columns past the sixth (newer Slicer versions may append more) are ignored.
+  if (t.size() < 6) in.fail("fields", std::to_string(t.size()), "6: IDX NAME R G B A (Slicer) or an ITK-SNAP line");
   LabelStyle s;
   s.label = in.label(t[0]);
   s.name = t[1];
