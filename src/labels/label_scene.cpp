@@ -3,13 +3,12 @@
 // Its 0.5 level is a smooth surface through the raw labels' staircase (normals come from its
 // gradient, so the shading shows no voxel terraces), and it stays on the boundary where the
 // boundary is flat: a blurred step is 0.5 exactly on the step.
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "dasray/error.h"
 #include "dasray/label_map.h"
+#include "util/parallel.h"
 
 namespace dasray {
 namespace {
@@ -36,7 +35,7 @@ void blur_axis(std::vector<float>& f, const std::int64_t n[3], int axis, const s
   // Lines along `axis`, indexed by the other two coordinates.
   const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
   const std::int64_t stride_a = a == 0 ? 1 : n[0], stride_b = b == 1 ? n[0] : n[0] * n[1];
-  tbb::parallel_for(std::int64_t(0), n[b], [&](std::int64_t jb) {
+  parallel_for_each(std::int64_t(0), n[b], [&](std::int64_t jb) {
     std::vector<float> line(static_cast<std::size_t>(len));
     for (std::int64_t ja = 0; ja < n[a]; ++ja) {
       float* p = f.data() + ja * stride_a + jb * stride_b;
