@@ -13,6 +13,11 @@ set(is_top_level ${PROJECT_IS_TOP_LEVEL})
 option(DASRAY_BUILD_TESTS "Build the GoogleTest suite" ${is_top_level})
 option(DASRAY_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${is_top_level})
 option(DASRAY_BUILD_PYTHON "Build the Python module when pybind11 and numpy are found (python/)" ${is_top_level})
+option(DASRAY_BUILD_APPS "Build the CLI, dasray-mpi and the libraries under apps/ (needs CLI11)" ${is_top_level})
+option(DASRAY_BUILD_SERVE "Build dasray serve (apps/serve/: needs Boost.Beast and libjpeg-turbo)" ON)
+option(DASRAY_WITH_DICOM "Read DICOM with GDCM (OFF: the DICOM readers throw unsupported)" ON)
+option(DASRAY_WITH_NIFTI "Read and write NIfTI with niftilib (OFF: they throw unsupported)" ON)
+option(DASRAY_INSTALL "Install dasray::dasray (headers, library, CMake package)" ${is_top_level})
 option(DASRAY_WERROR "Treat warnings as errors" OFF)
 option(DASRAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DASRAY_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
@@ -22,7 +27,9 @@ find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
+if(DASRAY_BUILD_APPS)
+  find_package(CLI11 CONFIG REQUIRED)
+endif()
 
 # Warnings and sanitizers travel through an INTERFACE target, not global flags.
 add_library(dasray_warnings INTERFACE)
@@ -47,6 +54,16 @@ endif()
 
 # One source folder per stage; new files are picked up without editing this list.
 file(GLOB_RECURSE dasray_sources CONFIGURE_DEPENDS src/*.cpp)
+# DICOM and NIfTI are optional for embedders: without them, src/io_medical/without/ stands in.
+list(FILTER dasray_sources EXCLUDE REGEX "/src/io_medical/without/")
+if(NOT DASRAY_WITH_DICOM)
+  list(FILTER dasray_sources EXCLUDE REGEX "/src/io_medical/dicom_[a-z]+\\.cpp$")
+  list(APPEND dasray_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/io_medical/without/without_dicom.cpp)
+endif()
+if(NOT DASRAY_WITH_NIFTI)
+  list(FILTER dasray_sources EXCLUDE REGEX "/src/io_medical/nifti\\.cpp$")
+  list(APPEND dasray_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/io_medical/without/without_nifti.cpp)
+endif()
 # The AVX2 kernels are compiled for that target alone and picked at run time
 # (src/render/simd/dispatch.cpp); contraction stays off so they match the scalar path exactly.
 set(dasray_simd_source ${CMAKE_CURRENT_SOURCE_DIR}/src/render/simd/trilinear_run_avx2.cpp)
@@ -75,65 +92,45 @@ target_link_libraries(dasray PUBLIC TBB::tbb PRIVATE ${HWY_LIBRARY} ZLIB::ZLIB P
 # Medical formats (issue 5): DICOM via GDCM, NIfTI via niftilib, .inv3 via libarchive + tinyxml2.
 # Debian's GDCMConfig.cmake needs libgdcm-tools installed; its NIFTIConfig.cmake points at a
 # libznz that does not exist, so niftilib is found by hand.
-find_package(GDCM REQUIRED)
 find_package(LibArchive REQUIRED)
 find_package(tinyxml2 CONFIG REQUIRED)
-find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
-find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
-find_library(ZNZ_LIBRARY znz REQUIRED)
-target_include_directories(dasray SYSTEM PRIVATE ${NIFTI_INCLUDE_DIR})
-target_link_libraries(dasray PRIVATE gdcmMSFF ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} LibArchive::LibArchive
-  tinyxml2::tinyxml2)
+target_link_libraries(dasray PRIVATE LibArchive::LibArchive tinyxml2::tinyxml2)
+if(DASRAY_WITH_DICOM)
+  find_package(GDCM REQUIRED)
+  target_link_libraries(dasray PRIVATE gdcmMSFF)
+endif()
+if(DASRAY_WITH_NIFTI)
+  find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+  find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+  find_library(ZNZ_LIBRARY znz REQUIRED)
+  target_include_directories(dasray SYSTEM PRIVATE ${NIFTI_INCLUDE_DIR})
+  target_link_libraries(dasray PRIVATE ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY})
+endif()
 
-# dasray serve (issue 8): Boost.Beast (header-only in Boost 1.74) for HTTP + WebSocket,
-# libjpeg-turbo for moving frames, and the page under web/ compiled into the binary.
-find_package(Boost 1.74 REQUIRED)
-find_package(Threads REQUIRED)
-find_path(TURBOJPEG_INCLUDE_DIR turbojpeg.h REQUIRED)
-find_library(TURBOJPEG_LIBRARY turbojpeg REQUIRED)
-file(GLOB dasray_web_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/web
-  web/*.html web/*.js web/*.css)
-string(REPLACE ";" "," dasray_web_list "${dasray_web_files}")
-set(dasray_web_paths ${dasray_web_files})
-list(TRANSFORM dasray_web_paths PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/)
-add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp
-  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/web "-DFILES=${dasray_web_list}"
-    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_assets.cmake
-  DEPENDS ${dasray_web_paths} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_assets.cmake
-  COMMENT "Embedding web/ into dasray serve" VERBATIM)
-file(GLOB dasray_serve_sources CONFIGURE_DEPENDS apps/dasray/serve/*.cpp)
-add_library(dasray_serve STATIC ${dasray_serve_sources} ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
-target_include_directories(dasray_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray/serve
-  PRIVATE ${TURBOJPEG_INCLUDE_DIR})
-target_link_libraries(dasray_serve PUBLIC dasray Boost::headers Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE ${TURBOJPEG_LIBRARY} PNG::PNG dasray_warnings)
+# The apps and the libraries they share (apps/CMakeLists.txt). MPI is found here so tests/ sees
+# mpiexec too; dasray-mpi is built only when it is found.
+if(DASRAY_BUILD_APPS)
+  find_package(MPI COMPONENTS CXX)
+  add_subdirectory(apps)
+endif()
 
-file(GLOB dasray_cli_sources CONFIGURE_DEPENDS apps/dasray/*.cpp)
-# `dasray bench` without --spec runs bench/specs/default.json and plots with
-# bench/plot_results.py; both are compiled in so the binary needs no source tree. Editing either
-# re-runs the configure step.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bench/specs/default.json DASRAY_DEFAULT_BENCH_SPEC)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bench/plot_results.py DASRAY_PLOT_RESULTS_SCRIPT)
-configure_file(apps/dasray/bench_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/bench_assets.h @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS bench/specs/default.json bench/plot_results.py)
-set(DASRAY_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_executable(dasray_cli ${dasray_cli_sources})
-target_include_directories(dasray_cli PRIVATE ${DASRAY_GENERATED_INCLUDE_DIR})
-set_target_properties(dasray_cli PROPERTIES OUTPUT_NAME dasray)
-target_link_libraries(dasray_cli PRIVATE dasray dasray_serve CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
-
-# dasray-mpi (issue 20): `render` over MPI, one brick per rank, built only when MPI is found;
-# the plain dasray binary never links MPI.
-find_package(MPI COMPONENTS CXX)
-if(MPI_CXX_FOUND)
-  file(GLOB dasray_mpi_sources CONFIGURE_DEPENDS apps/dasray-mpi/*.cpp)
-  add_executable(dasray_mpi ${dasray_mpi_sources} apps/dasray/cmd_render.cpp apps/dasray/render_settings.cpp
-    apps/dasray/volume_source.cpp apps/dasray/view_presets.cpp apps/dasray/clinical_choice.cpp)
-  target_include_directories(dasray_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray)
-  set_target_properties(dasray_mpi PROPERTIES OUTPUT_NAME dasray-mpi)
-  target_link_libraries(dasray_mpi PRIVATE dasray MPI::MPI_CXX CLI11::CLI11 nlohmann_json::nlohmann_json dasray_warnings)
-else()
-  message(STATUS "MPI not found: dasray-mpi is not built")
+# The CMake package (tests/consumer builds on it): find_package(dasray) gives dasray::dasray.
+# export() also writes dasrayTargets.cmake into this build tree, for a consumer that points
+# CMAKE_PREFIX_PATH at the build rather than an install.
+if(DASRAY_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  set(dasray_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/dasray)
+  # dasray_warnings travels too: a sanitized build hands its link options on to consumers.
+  install(TARGETS dasray dasray_warnings EXPORT dasrayTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/dasray DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT dasrayTargets NAMESPACE dasray:: DESTINATION ${dasray_cmake_dir})
+  export(EXPORT dasrayTargets NAMESPACE dasray:: FILE ${PROJECT_BINARY_DIR}/dasrayTargets.cmake)
+  configure_package_config_file(cmake/dasrayConfig.cmake.in ${PROJECT_BINARY_DIR}/dasrayConfig.cmake
+    INSTALL_DESTINATION ${dasray_cmake_dir})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/dasrayConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/dasrayConfig.cmake ${PROJECT_BINARY_DIR}/dasrayConfigVersion.cmake
+    DESTINATION ${dasray_cmake_dir})
 endif()
 
 if(DASRAY_BUILD_TESTS)

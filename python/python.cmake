@@ -18,22 +18,15 @@ message(STATUS "dasray Python module: for ${Python3_EXECUTABLE} (pybind11 ${pybi
 
 # The extension links the static library, so the library is built position-independent (with
 # -fno-semantic-interposition, so GCC still inlines within a file as it does without -fPIC).
-# The module reuses the CLI's option definitions (cmd_render.cpp, volume_source.cpp), so a
-# keyword argument is checked exactly as its flag is; those few CLI files are built again, PIC.
+# The module reuses the CLI's option definitions (apps/common: dasray_app_common, built
+# position-independent), so a keyword argument is checked exactly as its flag is.
 set_target_properties(dasray PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(dasray PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
-set(dasray_python_cli_sources render_settings view_presets volume_source metric_names cmd_render clinical_choice)
-list(TRANSFORM dasray_python_cli_sources PREPEND apps/dasray/)
-list(TRANSFORM dasray_python_cli_sources APPEND .cpp)
-add_library(dasray_cli_pic STATIC ${dasray_python_cli_sources})
-target_include_directories(dasray_cli_pic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/dasray)
-target_link_libraries(dasray_cli_pic PUBLIC dasray CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE dasray_warnings)
-set_target_properties(dasray_cli_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(dasray_python_dir ${CMAKE_CURRENT_BINARY_DIR}/python/dasray)
 file(GLOB dasray_python_module_sources CONFIGURE_DEPENDS python/src/*.cpp)
 pybind11_add_module(dasray_python ${dasray_python_module_sources})
-target_link_libraries(dasray_python PRIVATE dasray_cli_pic Python3::NumPy dasray_warnings)
+target_link_libraries(dasray_python PRIVATE dasray_app_common Python3::NumPy dasray_warnings)
 set_target_properties(dasray_python PROPERTIES OUTPUT_NAME _dasray LIBRARY_OUTPUT_DIRECTORY ${dasray_python_dir})
 # The pure-Python half of the package sits beside the extension (copied at configure time;
 # editing a .py file re-runs the configure step).

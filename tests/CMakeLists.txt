@@ -25,14 +25,17 @@ endfunction()
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(file ${test_files})
   get_filename_component(name ${file} NAME_WE)
+  if(name MATCHES "^serve_" AND NOT DASRAY_BUILD_SERVE)
+    continue()  # DASRAY_BUILD_SERVE=OFF: no server to test
+  endif()
   dasray_add_test(${name})
 endforeach()
 
 # dasray serve, end to end (tests/e2e): node runs them; each exits 77 (skipped, with the reason
 # printed) when chromium or the npm packages (npm ci in tests/e2e) are missing.
 find_program(NODE_EXECUTABLE node)
-if(NODE_EXECUTABLE)
-  foreach(e2e viewer server_robustness)
+if(NODE_EXECUTABLE AND DASRAY_BUILD_SERVE)
+  foreach(e2e viewer server_robustness server_defaults)
     add_test(NAME e2e_${e2e}
       COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${e2e}.test.mjs
         --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)
@@ -46,10 +49,8 @@ if(NODE_EXECUTABLE)
   # asan_slow: the asan preset leaves it out (its server code runs under ASan in e2e_server_robustness).
   set_tests_properties(e2e_soak PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE LABELS "soak;asan_slow")
 endif()
-# The bench spec parser lives in the CLI (apps/dasray); its test compiles the sources it needs.
-target_sources(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray/bench_spec.cpp
-  ${PROJECT_SOURCE_DIR}/apps/dasray/render_settings.cpp)
-target_include_directories(bench_spec_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/dasray ${DASRAY_GENERATED_INCLUDE_DIR})
+# The bench spec parser is the bench harness's (apps/bench); its test links that library.
+target_link_libraries(bench_spec_test PRIVATE dasray_bench_harness)
 target_compile_definitions(bench_spec_test PRIVATE DASRAY_BENCH_SPECS="${PROJECT_SOURCE_DIR}/bench/specs")
 
 # dasray-mpi end to end (tests/mpi): mpirun with 1..8 ranks, oversubscribed on small machines,
@@ -70,4 +71,20 @@ if(TARGET dasray_mpi)
     DASRAY_MPIEXEC_PREFLAGS="${dasray_mpiexec_preflags}")
   add_dependencies(mpi_render_test dasray_cli dasray_mpi)
   gtest_discover_tests(mpi_render_test DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+endif()
+# The crop/clip option parser is the apps' (apps/common/clip_options.h).
+target_link_libraries(ray_clip_test PRIVATE dasray_app_common)
+
+# Two programs built on the library as an embedder would (tests/consumer): find_package of an
+# installed tree, and add_subdirectory of the source without GDCM, NIfTI or the server. The second
+# builds the library again (label consumer; minutes on 2 cores the first time, then incremental).
+if(DASRAY_INSTALL)
+  foreach(mode find_package add_subdirectory)
+    add_test(NAME consumer_${mode}
+      COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DDASRAY_BUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+        -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode} "-DGENERATOR=${CMAKE_GENERATOR}"
+        -DCXX=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+    set_tests_properties(consumer_${mode} PROPERTIES LABELS consumer TIMEOUT 1500)
+  endforeach()
 endif()

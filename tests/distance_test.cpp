@@ -7,6 +7,7 @@
 
 #include "dasray/distance_function.h"
 #include "dasray/error.h"
+#include "error_support.h"
 
 using namespace dasray;
 
@@ -17,15 +18,7 @@ constexpr DistanceFunction kAll[] = {DistanceFunction::none, DistanceFunction::s
 
 DistanceParams plain(DistanceFunction fn) { return {.fn = fn, .k = 0.5, .high = 1.0, .low = 0.0}; }
 
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::argument);
-    return e.what();
-  }
-  return "no error";
-}
+using test::argument_error_of;
 
 }  // namespace
 
@@ -111,15 +104,15 @@ TEST(Distance, OutOfRangeDistancesClamp) {
 
 TEST(Distance, ParsesNamesAndRejectsOthers) {
   for (const DistanceFunction fn : kAll) EXPECT_EQ(parse_distance_function(distance_function_name(fn)), fn);
-  EXPECT_EQ(error_of([] { parse_distance_function("F5"); }),
-            "unknown distance function 'F5', expected one of none, step, f1, f2, f3, f4");
+  EXPECT_EQ(argument_error_of([] { parse_distance_function("F5"); }),
+            "unknown distance function 'F5': expected one of none, step, f1, f2, f3, f4");
 }
 
 TEST(Distance, ValidatesParameters) {
   EXPECT_NO_THROW(validate_distance_params({}));
-  EXPECT_EQ(error_of([] { validate_distance_params({.k = 1.5}); }),
+  EXPECT_EQ(argument_error_of([] { validate_distance_params({.k = 1.5}); }),
             "distance-k is 1.500000, expected a value in [0, 1]");
-  EXPECT_EQ(error_of([] { validate_distance_params({.high = -0.1}); }),
+  EXPECT_EQ(argument_error_of([] { validate_distance_params({.high = -0.1}); }),
             "distance-high is -0.100000, expected a value in [0, 1]");
-  EXPECT_EQ(error_of([] { validate_distance_params({.low = NAN}); }).substr(0, 15), "distance-low is");
+  EXPECT_EQ(argument_error_of([] { validate_distance_params({.low = NAN}); }).substr(0, 15), "distance-low is");
 }

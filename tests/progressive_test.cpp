@@ -54,3 +54,20 @@ TEST(Progressive, GovernorPicksTheSmallestDivisorThatFitsTheBudget) {
   g.record(1e6);
   EXPECT_EQ(g.divisor(), 8);
 }
+
+// One rounding for every caller (render_at_divisor and the viewer's moving frames): up, so the
+// reduced frame times the divisor covers the full one.
+TEST(Progressive, ReducedSideRoundsUp) {
+  EXPECT_EQ(reduced_side(128, 2), 64);
+  EXPECT_EQ(reduced_side(129, 2), 65);
+  EXPECT_EQ(reduced_side(100, 3), 34);
+  EXPECT_EQ(reduced_side(1, 8), 1);
+  EXPECT_EQ(reduced_side(16, 16), 1);
+  const Volume v = make_shepp_logan(32);
+  RenderParams p;
+  p.width = 33;
+  p.height = 20;
+  const RenderResult r = render_at_divisor(v, make_preset("ct-soft", v), p, 4);
+  EXPECT_EQ(r.stats.pixels, 9 * 5);
+  EXPECT_EQ(r.image.width, 33);
+}

@@ -5,7 +5,7 @@
 #include <atomic>
 #include <cmath>
 
-#include "../apps/dasray/clip_options.h"
+#include "clip_options.h"
 #include "dasray/error.h"
 #include "dasray/phantom.h"
 #include "dasray/render.h"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "dasray/error.h"
+#include "dasray/names.h"
 #include "dasray/phantom.h"
 #include "protocol.h"
 
@@ -110,4 +111,29 @@ TEST(Protocol, FramesCarryTheirHeaderLengthAndSequence) {
   EXPECT_EQ(header["seq"], 7);
   EXPECT_EQ(frame.size(), 4 + n + 3);
   EXPECT_EQ(frame.back(), 3);
+}
+
+// Driven from the library's tables, not a list here: every mode and distance function the
+// library names is accepted and becomes that enum; a name outside the table is refused.
+TEST(Protocol, AcceptsEveryNameTheLibraryKnowsAndNoOther) {
+  for (const auto& [name, mode] : kRenderModeNames) {
+    const ViewRequest v =
+        parse_client_message(R"({"type":"view","mode":")" + std::string(name) + R"("})").view;
+    EXPECT_EQ(render_params_for(v).mode, mode) << name;
+    EXPECT_EQ(refusal(R"({"type":"view","mode":")" + std::string(name) + R"(-x"})").find("unknown mode"), 0u);
+  }
+  for (const auto& [name, fn] : kDistanceFunctionNames) {
+    const ViewRequest v =
+        parse_client_message(R"({"type":"view","distance":")" + std::string(name) + R"("})").view;
+    EXPECT_EQ(render_params_for(v).distance.fn, fn) << name;
+  }
+  EXPECT_EQ(refusal(R"({"type":"view","distance":"f5"})").find("unknown distance function 'f5'"), 0u);
+}
+
+TEST(Protocol, DefaultsAreTheLibrarysRenderDefaults) {
+  const RenderParams p = render_params_for(parse_client_message(R"({"type":"view"})").view);
+  const RenderParams library;
+  EXPECT_EQ(p.das.d1, library.das.d1);
+  EXPECT_EQ(p.das.d2, library.das.d2);
+  EXPECT_EQ(p.step_voxels, library.step_voxels);
 }

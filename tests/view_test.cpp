@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "../apps/dasray/view_presets.h"
+#include "dasray/view_presets.h"
 #include "dasray/image.h"
 #include "dasray/io.h"
 #include "dasray/render.h"
@@ -17,7 +17,6 @@ namespace dasray {
 namespace {
 
 namespace fs = std::filesystem;
-using cli::apply_view;
 
 constexpr Dims kDims{24, 28, 32};  // distinct sizes, so a swapped axis shows
 const Vec3 kSpacing{1.0, 1.2, 0.9};

@@ -3,9 +3,9 @@
 // requests are "moving" (the server renders at reduced resolution, JPEG); on release a still
 // request follows at once (full resolution, lossless PNG). One request is in flight at a time
 // and input is coalesced into the next, so a slow frame never queues up stale ones.
-import { VIEWS, defaultState, parseHash, toHash, viewMessage } from './view_state.js';
+import { VIEWS, defaultState, parseHash, setServerInfo, toHash, viewMessage } from './view_state.js';
 import { drawOrientation } from './orientation.js';
-import { createTfEditor, remapPoints } from './tf_editor.js';
+import { createTfEditor, remapPoints, setTfPointLimit } from './tf_editor.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
@@ -13,7 +13,7 @@ const ctx2d = canvas.getContext('2d');
 const token = new URLSearchParams(location.search).get('token');
 const withToken = (path) => (token ? `${path}${path.includes('?') ? '&' : '?'}token=${encodeURIComponent(token)}` : path);
 
-let state = parseHash(location.hash);
+let state = null;          // parseHash(location.hash) once /api/info gave the defaults
 let info = null;           // /api/info
 let socket = null;
 let seq = 0;
@@ -192,7 +192,7 @@ canvas.addEventListener('pointermove', (e) => {
   } else if (drag.kind === 'pan') {
     state.pan = [state.pan[0] - (dx / (h / 2)) / state.zoom, state.pan[1] + (dy / (h / 2)) / state.zoom];
   } else if (drag.kind === 'zoom') {
-    state.zoom = Math.max(0.05, Math.min(50, state.zoom * Math.exp(-dy * 0.01)));
+    state.zoom = Math.max(info.limits.zoom_min, Math.min(info.limits.zoom_max, state.zoom * Math.exp(-dy * 0.01)));
   } else if (drag.kind === 'windowlevel') {
     const [w, l] = drag.wl, k = w / Math.max(1, canvas.clientWidth);
     drag.wl = [Math.max(1, w + dx * k * 2), l - dy * k * 2];
@@ -206,7 +206,7 @@ canvas.addEventListener('pointerup', endDrag);
 canvas.addEventListener('pointercancel', endDrag);
 canvas.addEventListener('wheel', (e) => {
   e.preventDefault();
-  state.zoom = Math.max(0.05, Math.min(50, state.zoom * Math.exp(-e.deltaY * 0.0015)));
+  state.zoom = Math.max(info.limits.zoom_min, Math.min(info.limits.zoom_max, state.zoom * Math.exp(-e.deltaY * 0.0015)));
   request(true, e.timeStamp || performance.now());
   clearTimeout(wheelTimer);
   wheelTimer = setTimeout(() => request(false), 120);  // a wheel has no "up": settle when it pauses
@@ -364,6 +364,13 @@ function savePng() {
 async function loadInfo() {
   const r = await fetch(withToken('/api/info'));
   info = await r.json();
+  if (!state) {  // the first answer: the defaults and limits come from the server
+    setServerInfo(info);
+    setTfPointLimit(info.limits.max_tf_points);
+    for (const id of ['d1', 'd2']) Object.assign($(id), { min: info.limits.d_min, max: info.limits.d_max });
+    state = parseHash(location.hash);
+    drawOrientation($('orientation'), state.az, state.el);
+  }
   const presets = info.presets.map((p) => p.name).concat(['window', 'custom']);
   fillSelect($('preset'), presets, state.preset);
   fillSelect($('mode'), info.modes, state.mode);
@@ -397,5 +404,4 @@ async function waitForScan() {
 }
 
 bindControls();
-drawOrientation($('orientation'), state.az, state.el);
 loadInfo().then(connect);

@@ -8,7 +8,9 @@
 export const ZOOMS = [1, 4, 16, 64];
 const RADIUS = 5;       // px, a point's disc
 const HIT = 8;          // px, how near a click must be to grab a point
-const MAX_POINTS = 256; // apps/dasray/serve/protocol.h kMaxTfPoints
+// How many points the server accepts (/api/info limits.max_tf_points; setTfPointLimit).
+let maxPoints = Infinity;
+export function setTfPointLimit(n) { maxPoints = n; }
 
 // A preset's points moved to a window/level, as the server does (protocol.cpp remap_to_window).
 export function remapPoints(points, fromLo, fromHi, toLo, toHi) {
@@ -150,7 +152,7 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
     if (e.button === 2) return remove(i);
     if (e.button !== 0) return;
     if (i < 0) {
-      if (points.length >= MAX_POINTS) return;
+      if (points.length >= maxPoints) return;
       const value = valueAt(x);
       const [r, gr, b] = evaluate(points, value);
       i = points.findIndex((p) => p[0] > value);

@@ -2,13 +2,20 @@
 // #az=..&el=..&zoom=..&pan=x,y&mode=das&preset=ct-bone&wl=W,L&iso=T&d1=..&d2=..&dist=none
 //  &crop=x0,x1,y0,y1,z0,z1&clip=nx,ny,nz,d&tf=v,r,g,b,a;v,r,g,b,a...
 
-export const VIEWS = {  // apps/dasray/view_presets.h
-  anterior: [0, 0], posterior: [180, 0], left: [90, 0], right: [-90, 0], superior: [180, 90], inferior: [0, -90],
-};
+// The standard views ({name: [azimuth, elevation]}) and the server's view defaults (mode, d1,
+// d2, distance), both from /api/info: the page asks the server rather than copying the library.
+export const VIEWS = {};
+const serverDefaults = {};
+
+export function setServerInfo(info) {
+  for (const v of info.views) VIEWS[v.name] = [v.azimuth, v.elevation];
+  Object.assign(serverDefaults, info.defaults);
+}
 
 export function defaultState() {
-  return { az: 0, el: 0, zoom: 1, pan: [0, 0], mode: 'das', preset: '', window: null, level: null,
-    iso: null, d1: 0.25, d2: 2, distance: 'none', crop: null, clip: null, tf: null };
+  const d = serverDefaults;
+  return { az: 0, el: 0, zoom: 1, pan: [0, 0], mode: d.mode, preset: '', window: null, level: null,
+    iso: null, d1: d.d1, d2: d.d2, distance: d.distance, crop: null, clip: null, tf: null };
 }
 
 const numbers = (text, n) => {
@@ -43,19 +50,20 @@ export function toHash(s) {
   q.set('az', r(s.az, 1)); q.set('el', r(s.el, 1)); q.set('zoom', r(s.zoom, 3));
   if (s.pan[0] || s.pan[1]) q.set('pan', s.pan.map((x) => r(x, 3)).join(','));
   q.set('mode', s.mode);
+  const d = serverDefaults;
   if (s.preset) q.set('preset', s.preset);
   if (s.window != null && s.level != null) q.set('wl', [r(s.window, 1), r(s.level, 1)].join(','));
   if (s.iso != null) q.set('iso', s.iso);
-  if (s.d1 !== 0.25) q.set('d1', s.d1);
-  if (s.d2 !== 2) q.set('d2', s.d2);
-  if (s.distance !== 'none') q.set('dist', s.distance);
+  if (s.d1 !== d.d1) q.set('d1', s.d1);
+  if (s.d2 !== d.d2) q.set('d2', s.d2);
+  if (s.distance !== d.distance) q.set('dist', s.distance);
   if (s.crop) q.set('crop', s.crop.join(','));
   if (s.clip) q.set('clip', s.clip.join(','));
   if (s.tf) q.set('tf', s.tf.map((p) => p.map((x) => r(x, 4)).join(',')).join(';'));
   return '#' + q.toString().replaceAll('%2C', ',').replaceAll('%3B', ';');
 }
 
-// The message the server renders (apps/dasray/serve/protocol.h).
+// The message the server renders (apps/serve/protocol.h).
 export function viewMessage(s, seq, moving, width, height) {
   return { type: 'view', seq, moving, width, height,
     camera: { azimuth: s.az, elevation: s.el, zoom: s.zoom, pan: s.pan },

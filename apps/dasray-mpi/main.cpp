@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "render_command.h"
 #include "dasray/error.h"
 #include "distributed_render.h"
 #include "mpi_util.h"

@@ -1,13 +1,14 @@
 // dasray serve: the interactive viewer. Loads the scan once, then serves the page and streams
-// frames over a WebSocket (apps/dasray/serve/).
+// frames over a WebSocket (apps/serve/).
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "commands.h"
 #include "dasray/error.h"
-#include "serve/http_server.h"
-#include "serve/server_context.h"
+#include "dasray/names.h"
+#include "http_server.h"
+#include "server_context.h"
 #include "volume_source.h"
 
 namespace dasray::cli {
@@ -19,6 +20,7 @@ struct ServeOptions {
   std::string host = "127.0.0.1";
   unsigned short port = 8080;
   std::vector<std::string> allowed_hosts;
+  serve::ViewRequest view;  // the page's starting mode and DAS steps (sent by /api/info)
 };
 
 int run_serve(const ServeOptions& o) {
@@ -26,6 +28,8 @@ int run_serve(const ServeOptions& o) {
   options.host = o.host;
   options.port = o.port;
   options.allowed_hosts = o.allowed_hosts;
+  if (o.view.d2 < o.view.d1) throw Error(ErrorKind::argument, "--d2 must be at least --d1");
+  options.view_defaults = o.view;
   if (!o.root.empty()) {
     if (!std::filesystem::is_directory(o.root))
       throw Error(ErrorKind::argument, "--root '" + o.root + "': not a folder");
@@ -63,6 +67,13 @@ void add_serve_command(CLI::App& app, Action& action) {
                   "A host name the browser may use for this server besides its address and localhost "
                   "(repeatable; other Host headers are refused: DNS rebinding)");
   cmd->add_option("--port", o->port, "TCP port (0 picks a free one; the URL printed says which)");
+  cmd->add_option("--mode", o->view.mode, "The page's starting render mode")->check(CLI::IsMember(render_mode_names()));
+  cmd->add_option("--d1", o->view.d1, "The page's starting DAS smallest step D1 (voxels)")
+      ->check(CLI::Range(serve::kMinDasStep, serve::kMaxDasStep));
+  cmd->add_option("--d2", o->view.d2, "The page's starting DAS largest step D2 (voxels)")
+      ->check(CLI::Range(serve::kMinDasStep, serve::kMaxDasStep));
+  cmd->add_option("--distance", o->view.distance, "The page's starting depth weighting")
+      ->check(CLI::IsMember(distance_function_names()));
   cmd->callback([o, &action] { action = [o] { return run_serve(*o); }; });
 }
 

@@ -9,6 +9,7 @@
 #include "clip_options.h"
 #include "commands.h"
 #include "dasray/error.h"
+#include "dasray/names.h"
 #include "dasray/reslice.h"
 #include "render_settings.h"
 #include "volume_source.h"
@@ -31,19 +32,6 @@ struct SliceOptions {
   bool json = false;
 };
 
-SliceOrientation parse_orientation(const std::string& name) {
-  if (name == "axial") return SliceOrientation::axial;
-  if (name == "coronal") return SliceOrientation::coronal;
-  if (name == "sagittal") return SliceOrientation::sagittal;
-  return SliceOrientation::oblique;
-}
-
-SlabMode parse_slab_mode(const std::string& name) {
-  if (name == "minip") return SlabMode::minip;
-  if (name == "mean") return SlabMode::mean;
-  return SlabMode::mip;
-}
-
 // --window/--level, else the file's own window (DICOM, .inv3), else a soft-tissue window for
 // Hounsfield data, else the volume's full range.
 WindowLevel choose_window(const SliceOptions& o, const Volume& v, const MedicalInfo& info) {
@@ -57,7 +45,7 @@ WindowLevel choose_window(const SliceOptions& o, const Volume& v, const MedicalI
 int run_slice(const SliceOptions& o) {
   if (o.has_index && !std::isnan(o.position_mm))
     throw Error(ErrorKind::argument, "--index and --position: give one of them");
-  const SliceOrientation orientation = parse_orientation(o.plane);
+  const SliceOrientation orientation = parse_slice_orientation(o.plane, "--plane");
   Vec3 normal{0, 0, 1};
   if (orientation == SliceOrientation::oblique) {
     if (o.normal.empty()) throw Error(ErrorKind::argument, "--plane oblique needs --normal nx,ny,nz");
@@ -77,7 +65,7 @@ int run_slice(const SliceOptions& o) {
   params.pixel_mm = o.pixel_mm;
   params.filter = parse_filter(o.filter, "--filter");
   params.slab_mm = o.slab_mm;
-  params.slab_mode = parse_slab_mode(o.slab_mode);
+  params.slab_mode = parse_slab_mode(o.slab_mode, "--slab-mode");
   const SliceImage slice = reslice(volume, plane, params);
   const WindowLevel wl = choose_window(o, volume, info);
   write_png(o.output, window_level(slice, wl.width, wl.center));
@@ -110,7 +98,7 @@ void add_slice_command(CLI::App& app, Action& action) {
                "sagittal from the patient's left (patient's right on the image left)");
   o->source.add_options(*cmd);
   cmd->add_option("--plane", o->plane, "axial, coronal, sagittal or oblique (with --normal)")
-      ->check(CLI::IsMember({"axial", "coronal", "sagittal", "oblique"}));
+      ->check(CLI::IsMember(slice_orientation_names()));
   cmd->add_option("--position", o->position_mm,
                   "Plane position in world mm: the S coordinate (axial), P (coronal), L (sagittal), or along the "
                   "normal (oblique); default: the volume's centre");
@@ -119,11 +107,11 @@ void add_slice_command(CLI::App& app, Action& action) {
   cmd->add_option("--normal", o->normal, "Oblique plane normal nx,ny,nz in world LPS");
   cmd->add_option("--slab", o->slab_mm, "Slab thickness in mm (0 = thin slice)")->check(CLI::Range(0.0, 10000.0));
   cmd->add_option("--slab-mode", o->slab_mode, "Slab projection: mip, minip or mean")
-      ->check(CLI::IsMember({"mip", "minip", "mean"}));
+      ->check(CLI::IsMember(slab_mode_names()));
   cmd->add_option("--pixel", o->pixel_mm, "Pixel size in mm (default: the in-plane voxel spacing)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--filter", o->filter, "Interpolation: trilinear or nearest")
-      ->check(CLI::IsMember({"trilinear", "nearest"}));
+      ->check(CLI::IsMember(filter_names()));
   cmd->add_option("--window", o->window, "Window width (data units); default: the file's, else W400/L40 for CT")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--level", o->level, "Window centre (data units)");

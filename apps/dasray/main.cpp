@@ -1,5 +1,5 @@
 // dasray: render volumes, inspect them, compare images. Exit codes: 0 ok, 1 runtime error
-// (bad file, bad data), 2 usage error.
+// (bad file, bad data), 2 usage error (CLI11's parse errors and dasray::Error of kind argument).
 #include <cstdio>
 #include <exception>
 
@@ -15,7 +15,9 @@ int main(int argc, char** argv) {
   dasray::cli::add_compare_command(app, action);
   dasray::cli::add_metrics_command(app, action);
   dasray::cli::add_convert_command(app, action);
+#ifdef DASRAY_HAVE_SERVE
   dasray::cli::add_serve_command(app, action);
+#endif
   dasray::cli::add_bench_command(app, action);
   dasray::cli::add_slice_command(app, action);
   dasray::cli::add_presets_command(app, action);

@@ -7,7 +7,12 @@
 
 namespace dasray {
 
-// Renders params.width/divisor x params.height/divisor pixels (at least 1 x 1) and scales
+// The side, in pixels, of a frame rendered at `divisor`: side / divisor rounded up (so divisor
+// times the reduced frame covers the full one), at least 1. The viewer sizes its moving frames
+// with it too (it sends them reduced and the page scales them up).
+inline int reduced_side(int side, int divisor) { return side <= divisor ? 1 : (side + divisor - 1) / divisor; }
+
+// Renders reduced_side(width) x reduced_side(height) pixels and scales
 // the image up bilinearly to params.width x params.height. Counters are those of the reduced
 // render. divisor 1 is render() itself. Throws argument for a divisor outside 1..16.
 RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf, const RenderParams& params,

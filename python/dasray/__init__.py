@@ -30,7 +30,7 @@ views = ("anterior", "posterior", "left", "right", "superior", "inferior")
 # loading (dasray.read takes those) and the outputs (the Rendering is the output).
 _READER_OPTIONS = ("dims", "type", "spacing", "endian", "header-bytes", "series", "allow-irregular-spacing",
                    "resample")
-_NOT_RENDER_OPTIONS = set(_READER_OPTIONS) | {"phantom", "phantom-size", "output", "float-output", "stats", "json",
+_NOT_RENDER_OPTIONS = set(_READER_OPTIONS) | {"phantom", "phantom-size", "output", "float-output", "json",
                                               "help"}
 _OPTIONS = {name: (is_flag, description) for name, is_flag, description in _dasray._render_options()
             if name not in _NOT_RENDER_OPTIONS}

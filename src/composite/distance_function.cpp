@@ -2,7 +2,6 @@
 #include "dasray/distance_function.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -11,8 +10,6 @@
 
 namespace dasray {
 namespace {
-
-constexpr std::array<std::string_view, 6> kNames = {"none", "step", "f1", "f2", "f3", "f4"};
 
 // Eq. 19 exactly as printed, with p = 1: the 1/30 sits inside the square root and in front of
 // the second exponential (the textbook Ackley has 1/d inside both), so f(0) = e (1 - 1/30).
@@ -48,18 +45,6 @@ double ackley_max() {
 }
 
 }  // namespace
-
-DistanceFunction parse_distance_function(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (name == kNames[i]) return static_cast<DistanceFunction>(i);
-  }
-  throw Error(ErrorKind::argument, "unknown distance function '" + std::string(name) +
-                                       "', expected one of none, step, f1, f2, f3, f4");
-}
-
-std::string_view distance_function_name(DistanceFunction fn) {
-  return kNames.at(static_cast<std::size_t>(fn));
-}
 
 void validate_distance_params(const DistanceParams& params) {
   const auto check = [](const char* field, double v) {

@@ -33,8 +33,8 @@ RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf,
   if (divisor < 1 || divisor > 16) throw Error(ErrorKind::argument, "resolution divisor: expected 1..16");
   if (divisor == 1) return render(volume, tf, params, gradients, cells);
   RenderParams reduced = params;
-  reduced.width = std::max(1, params.width / divisor);
-  reduced.height = std::max(1, params.height / divisor);
+  reduced.width = reduced_side(params.width, divisor);
+  reduced.height = reduced_side(params.height, divisor);
   RenderResult r = render(volume, tf, reduced, gradients, cells);
   r.image = upscale_bilinear(r.image, params.width, params.height);
   r.depth_mm.clear();  // depths are per reduced pixel; a moving frame does not need them

@@ -60,6 +60,22 @@ export function stopServer(server, ms = 10000) {
   });
 }
 
+// Debian's chromium, headless, as every browser test launches it.
+export function launchChromium(chromium, executablePath) {
+  return chromium.launch({
+    executablePath, headless: true,
+    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+  });
+}
+
+// Closes the browser, stops the server (checking it exits cleanly) and exits with `code`.
+export async function finish(browser, server, code) {
+  await browser.close();
+  const exit = await stopServer(server);
+  check(exit === 0, `the server exits cleanly on SIGTERM (code ${exit})`);
+  process.exit(exit === 0 ? code : 1);
+}
+
 let failures = 0;
 export function check(ok, what) {
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);

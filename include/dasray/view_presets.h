@@ -1,8 +1,8 @@
 #pragma once
 // --view NAME: the standard radiological views as camera azimuth/elevation in the patient LPS
 // world (camera.h: azimuth 0 / elevation 0 is the anterior view, +90 azimuth = from the
-// patient's left, elevation towards superior). Header-only so the tests can use it without the
-// CLI; view_presets.cpp adds the CLI11 option.
+// patient's left, elevation towards superior). The table is the one list of view names: the
+// CLI's --view, bench specs and the viewer's /api/info read it.
 //
 //   view       azimuth elevation  image left / right          image top
 //   anterior      0       0       patient's right / left      superior
@@ -23,11 +23,7 @@
 #include "dasray/first_picture.h"
 #include "dasray/error.h"
 
-namespace CLI {
-class App;
-}
-
-namespace dasray::cli {
+namespace dasray {
 
 struct ViewPreset {
   std::string_view name;
@@ -75,8 +71,4 @@ inline void apply_view(std::string_view name, CameraParams& camera) {
   camera.elevation_deg = elevation;
 }
 
-// CLI glue (view_presets.cpp): the --help text and the option itself.
-std::string view_help();
-void add_view_option(CLI::App& command, std::string& view);
-
-}  // namespace dasray::cli
+}  // namespace dasray

@@ -12,7 +12,7 @@
 
 #include "dasray/error.h"
 #include "bench_assets.h"
-#include "view_presets.h"
+#include "view_option.h"
 
 namespace dasray::cli {
 namespace {

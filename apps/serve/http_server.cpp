@@ -66,7 +66,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void handle(const std::string& text) {
     std::int64_t seq = -1;
     try {
-      const ClientMessage m = parse_client_message(text);
+      const ClientMessage m = parse_client_message(text, ctx_.options().view_defaults);
       if (m.type == "open") {
         ctx_.open(m.open.path);
         send(nlohmann::json{{"type", "opening"}, {"path", m.open.path}}.dump(), false);

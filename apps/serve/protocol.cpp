@@ -5,6 +5,7 @@
 
 #include "dasray/distance_function.h"
 #include "dasray/error.h"
+#include "dasray/names.h"
 
 namespace dasray::serve {
 namespace {
@@ -75,7 +76,7 @@ CameraParams parse_camera(const json& j) {
   if (!cam.is_object()) bad("'camera': expected an object");
   c.azimuth_deg = number(cam, "azimuth", 0, -1e6, 1e6);
   c.elevation_deg = number(cam, "elevation", 0, -90, 90);
-  c.zoom = number(cam, "zoom", 1, 0.05, 50);
+  c.zoom = number(cam, "zoom", 1, kMinZoom, kMaxZoom);
   c.orthographic = boolean(cam, "ortho", false);
   if (cam.contains("pan") && !cam["pan"].is_null()) {
     const std::vector<double> pan = numbers(cam, "pan", 2);
@@ -105,15 +106,15 @@ std::vector<TfPoint> parse_tf(const json& j) {
   return points;
 }
 
-ViewRequest parse_view(const json& j) {
-  ViewRequest v;
+ViewRequest parse_view(const json& j, const ViewRequest& defaults) {
+  ViewRequest v = defaults;
   v.seq = static_cast<std::int64_t>(number(j, "seq", 0, 0, 9e15));
   v.moving = boolean(j, "moving", false);
-  v.width = side(j, "width", 512);
-  v.height = side(j, "height", 512);
+  v.width = side(j, "width", defaults.width);
+  v.height = side(j, "height", defaults.height);
   v.camera = parse_camera(j);
-  v.mode = text(j, "mode", "das");
-  one_of(v.mode, {"das", "das-iso", "fixed", "mip"}, "mode");
+  v.mode = text(j, "mode", v.mode);
+  parse_render_mode(v.mode, "unknown mode");
   v.preset = text(j, "preset", "");
   if (!v.preset.empty()) {
     std::vector<std::string> presets = preset_names();
@@ -124,12 +125,12 @@ ViewRequest parse_view(const json& j) {
   v.level = optional_number(j, "level", -1e6, 1e6);
   v.tf = parse_tf(j);
   v.isovalue = optional_number(j, "iso", -1e9, 1e9);
-  v.d1 = static_cast<float>(number(j, "d1", 0.25, 0.01, 64));
-  v.d2 = static_cast<float>(number(j, "d2", 2.0, 0.01, 64));
+  v.d1 = static_cast<float>(number(j, "d1", v.d1, kMinDasStep, kMaxDasStep));
+  v.d2 = static_cast<float>(number(j, "d2", v.d2, kMinDasStep, kMaxDasStep));
   if (v.d2 < v.d1) bad("'d2' must be at least 'd1'");
-  v.step = number(j, "step", 0.5, 0.05, 8);
-  v.distance = text(j, "distance", "none");
-  one_of(v.distance, {"none", "step", "f1", "f2", "f3", "f4"}, "distance function");
+  v.step = number(j, "step", v.step, kMinStep, kMaxStep);
+  v.distance = text(j, "distance", v.distance);
+  parse_distance_function(v.distance);
   if (j.contains("crop") && !j["crop"].is_null()) {
     const std::vector<double> c = numbers(j, "crop", 6);
     v.crop = CropBox{c[0], c[1], c[2], c[3], c[4], c[5]};
@@ -145,7 +146,7 @@ ViewRequest parse_view(const json& j) {
 
 }  // namespace
 
-ClientMessage parse_client_message(const std::string& message) {
+ClientMessage parse_client_message(const std::string& message, const ViewRequest& defaults) {
   if (message.size() > kMaxMessageBytes) bad("message of " + std::to_string(message.size()) + " bytes: too long");
   const json j = json::parse(message, nullptr, false);
   if (j.is_discarded()) bad("malformed JSON");
@@ -153,7 +154,7 @@ ClientMessage parse_client_message(const std::string& message) {
   ClientMessage m;
   m.type = text(j, "type", "");
   if (m.type == "view") {
-    m.view = parse_view(j);
+    m.view = parse_view(j, defaults);
   } else if (m.type == "open") {
     m.open.path = text(j, "path", "");
     if (m.open.path.empty()) bad("'open' needs a 'path'");
@@ -168,10 +169,7 @@ RenderParams render_params_for(const ViewRequest& view) {
   p.width = view.width;
   p.height = view.height;
   p.camera = view.camera;
-  p.mode = view.mode == "das"       ? RenderMode::das
-           : view.mode == "das-iso" ? RenderMode::das_iso
-           : view.mode == "mip"     ? RenderMode::mip
-                                    : RenderMode::fixed;
+  p.mode = parse_render_mode(view.mode);
   p.das.d1 = view.d1;
   p.das.d2 = view.d2;
   p.step_voxels = view.step;
@@ -202,6 +200,35 @@ TransferFunction transfer_function_for(const ViewRequest& view, const Volume& vo
   if (!view.window && !view.level) return tf;
   return remap_to_window(tf, view.level.value_or((tf.value_lo() + tf.value_hi()) / 2),
                          view.window.value_or(tf.value_hi() - tf.value_lo()));
+}
+
+nlohmann::json protocol_info(const ViewRequest& d) {
+  json views = json::array();
+  for (const ViewPreset& v : kViewPresets)
+    views.push_back({{"name", v.name}, {"azimuth", v.azimuth_deg}, {"elevation", v.elevation_deg}});
+  return {{"defaults",
+           {{"mode", d.mode},
+            {"d1", d.d1},
+            {"d2", d.d2},
+            {"step", d.step},
+            {"distance", d.distance},
+            {"width", d.width},
+            {"height", d.height}}},
+          {"limits",
+           {{"min_side", kMinSide},
+            {"max_side", kMaxSide},
+            {"max_tf_points", kMaxTfPoints},
+            {"max_message_bytes", kMaxMessageBytes},
+            {"d_min", kMinDasStep},
+            {"d_max", kMaxDasStep},
+            {"step_min", kMinStep},
+            {"step_max", kMaxStep},
+            {"zoom_min", kMinZoom},
+            {"zoom_max", kMaxZoom}}},
+          {"modes", render_mode_names()},
+          {"distances", distance_function_names()},
+          {"views", views},
+          {"max_side", kMaxSide}};
 }
 
 nlohmann::json frame_header(const FrameInfo& f) {

@@ -1,5 +1,5 @@
-// The --view option of dasray render (the presets themselves are in view_presets.h).
-#include "view_presets.h"
+// The --view option of dasray render (the presets themselves are in dasray/view_presets.h).
+#include "view_option.h"
 
 #include <CLI/CLI.hpp>
 

@@ -4,9 +4,9 @@
 // page -> server (text, JSON):
 //   {"type":"view", "seq":N, "moving":bool, "width":W, "height":H,
 //    "camera":{"azimuth":deg, "elevation":deg, "zoom":z, "pan":[x,y], "ortho":bool},
-//    "mode":"das"|"das-iso"|"fixed"|"mip", "preset":"ct-bone"|..., "window":W, "level":L,
+//    "mode":"das"|"fixed"|... (kRenderModeNames), "preset":"ct-bone"|..., "window":W, "level":L,
 //    "tf":[[value, r, g, b, opacity], ...], "iso":T|null, "d1":..., "d2":..., "step":...,
-//    "distance":"none"|"step"|"f1".."f4", "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
+//    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
 //   {"type":"open", "path":"relative/to/root"}
 // Every field but "type" has a default; unknown fields are ignored. Sizes are clamped to
 // [kMinSide, kMaxSide]; wrong types, unknown modes or presets, bad numbers -> Error(argument).
@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dasray/render.h"
+#include "dasray/view_presets.h"
 #include "dasray/transfer_function.h"
 #include "dasray/volume.h"
 
@@ -30,20 +31,25 @@ inline constexpr int kMinSide = 16;
 inline constexpr int kMaxSide = 2048;
 inline constexpr std::size_t kMaxMessageBytes = 256 * 1024;
 inline constexpr std::size_t kMaxTfPoints = 256;
+// The ranges a view's DAS steps (voxels) and fixed step (voxels) are checked against; /api/info
+// sends them with kMinSide, kMaxSide and kMaxTfPoints so the page asks, rather than copies.
+inline constexpr double kMinDasStep = 0.01, kMaxDasStep = 64;
+inline constexpr double kMinStep = 0.05, kMaxStep = 8;
+inline constexpr double kMinZoom = 0.05, kMaxZoom = 50;
 
 struct ViewRequest {
   std::int64_t seq = 0;
   bool moving = false;
   int width = 512, height = 512;  // the canvas (clamped); a moving frame renders smaller
   CameraParams camera;
-  std::string mode = "das";
+  std::string mode = "das";  // a name of dasray/names.h's kRenderModeNames
   std::string preset;                  // empty: the scan's default
   std::optional<double> window, level; // remap the preset to this window (HU)
   std::vector<TfPoint> tf;             // non-empty: overrides preset and window
   std::optional<double> isovalue;
-  float d1 = 0.25f, d2 = 2.0f;
-  double step = 0.5;  // fixed and mip modes
-  std::string distance = "none";
+  float d1 = DasParams{}.d1, d2 = DasParams{}.d2;  // the library's defaults (render.h)
+  double step = RenderParams{}.step_voxels;        // fixed and mip modes
+  std::string distance = "none";                   // a name of kDistanceFunctionNames
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;
 };
@@ -58,9 +64,15 @@ struct ClientMessage {
   OpenRequest open;
 };
 
-// Parses one message; throws Error(argument) with a one-line reason on malformed JSON, a
-// message over kMaxMessageBytes, an unknown type, or a bad field.
-ClientMessage parse_client_message(const std::string& text);
+// Parses one message; a field the message leaves out takes its value from `defaults` (the
+// server's, `dasray serve --mode ...`). Throws Error(argument) with a one-line reason on
+// malformed JSON, a message over kMaxMessageBytes, an unknown type, or a bad field.
+ClientMessage parse_client_message(const std::string& text, const ViewRequest& defaults = {});
+
+// What the page asks the server for instead of copying constants (/api/info): the defaults of
+// a view ("defaults": mode, d1, d2, step, distance, width, height), the limits the protocol
+// checks ("limits"), the names of modes and distance functions, and the standard views.
+nlohmann::json protocol_info(const ViewRequest& defaults);
 
 // The render parameters and transfer function a view asks for, on `volume` (presets such as
 // gray adapt to its range). Threads 0 (all cores); the caller sets the size and cancel flag.

@@ -12,8 +12,8 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
                                         const std::atomic<bool>& cancel, double queue_ms) {
   RenderParams p = render_params_for(view);
   const int divisor = view.moving ? scale.divisor() : 1;
-  p.width = std::max(1, (view.width + divisor - 1) / divisor);
-  p.height = std::max(1, (view.height + divisor - 1) / divisor);
+  p.width = reduced_side(view.width, divisor);
+  p.height = reduced_side(view.height, divisor);
   p.cancel = &cancel;
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
   const RenderResult r = render(scan.volume, tf, p, &scan.gradients, &scan.cells);

@@ -7,29 +7,28 @@
 #include <string>
 #include <vector>
 
+#include "dasray/names.h"
 #include "dasray/render.h"
 #include "dasray/transfer_function.h"
 #include "dasray/volume.h"
 
 namespace dasray::cli {
 
-// fixed, mip, iso, das, das-iso; throws argument naming `what` (e.g. "--mode") otherwise.
-RenderMode parse_render_mode(const std::string& name, const std::string& what = "mode");
-const std::vector<std::string>& render_mode_names();
-std::string render_mode_name(RenderMode mode);
-// trilinear or nearest; throws argument naming `what` otherwise.
-Filter parse_filter(const std::string& name, const std::string& what = "filter");
-std::string filter_name(Filter filter);
+// The names of modes, filters and distance functions are the library's (dasray/names.h).
+using dasray::filter_name;
+using dasray::parse_filter;
+using dasray::parse_render_mode;
+using dasray::render_mode_name;
+using dasray::render_mode_names;
 
 // How a command picks its transfer function: a TF file, else a grey window, else a preset
 // (default: default_preset_name, dasray/first_picture.h: ct-bone for Hounsfield data, the
-// percentile gray for anything else).
+// percentile gray for anything else; the viewer's scan store calls the same rule).
 struct TransferChoice {
   std::string preset;
   std::string tf_file;
   double window = 0, level = 0;
 };
-std::string default_preset(const Volume& volume);
 TransferFunction choose_transfer_function(const TransferChoice& choice, const Volume& volume);
 
 // The keys `dasray render --json` prints for a render's counters (rays, samples,

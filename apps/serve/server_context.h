@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "protocol.h"
 #include "render_queue.h"
 #include "scan_store.h"
 
@@ -22,6 +23,7 @@ struct ServerOptions {
   std::optional<std::filesystem::path> root;  // the file picker's folder
   std::string token;                          // empty: no token required (loopback bind)
   std::vector<std::string> allowed_hosts;     // --allow-host: more names the Host header may carry
+  ViewRequest view_defaults;                  // what a view message leaves out (--mode, --d1, ...)
 };
 
 // Loopback addresses that need no token: the default 127.0.0.1 and ::1 (and "localhost").

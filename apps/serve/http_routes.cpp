@@ -52,12 +52,10 @@ json presets_json(const Volume& volume) {
 
 Reply info(ServerContext& ctx) {
   const auto scan = ctx.store().current();
-  json j = {{"scan", scan ? scan_info(*scan) : json(nullptr)},
+  json j = protocol_info(ctx.options().view_defaults);
+  j.update({{"scan", scan ? scan_info(*scan) : json(nullptr)},
             {"presets", scan ? presets_json(scan->volume) : json::array()},
-            {"modes", {"das", "das-iso", "fixed", "mip"}},
-            {"distances", {"none", "step", "f1", "f2", "f3", "f4"}},
-            {"max_side", kMaxSide},
-            {"file_picker", ctx.options().root.has_value()}};
+            {"file_picker", ctx.options().root.has_value()}});
   j.update(ctx.load_state());
   return json_reply(200, j);
 }

@@ -1,4 +1,6 @@
 // dasray render: load or build a volume, render it, write a PNG, report counters and times.
+// Shared by the CLI, dasray-mpi (which replaces the load-render-write step) and the Python
+// module (parse_render_request, decide_render).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,7 +15,7 @@
 
 #include "clinical_choice.h"
 #include "clip_options.h"
-#include "commands.h"
+#include "render_command.h"
 #include "dasray/error.h"
 #include "dasray/first_picture.h"
 #include "dasray/image.h"
@@ -24,7 +26,7 @@
 #include "render_job.h"
 #include "render_request.h"
 #include "render_settings.h"
-#include "view_presets.h"
+#include "view_option.h"
 #include "volume_source.h"
 
 namespace dasray::cli {
@@ -45,7 +47,7 @@ struct RenderOptions {
   std::string crop, clip;  // --crop / --clip comma lists; empty: none
   double isovalue = NAN;
   bool no_jitter = false, no_early_termination = false, no_shading = false, no_skip_empty = false, shade_on_the_fly = false;
-  bool stats = false, json = false;
+  bool json = false;
   std::string fit = "content";  // --fit: content (what the TF shows) or box (the volume or crop box)
   bool strict = false;          // --strict: an empty image exits 1
   double smooth_gradients_mm = 0;  // --smooth-gradients SIGMA: shade from a Gaussian-smoothed field
@@ -256,7 +258,7 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
   cmd->add_option("--fuzzy-iterations", o->params.fuzzy.iterations, "How many times INT is applied")
       ->check(CLI::Range(0, 16));
   cmd->add_option("--distance", o->distance, "Depth weighting (eq. 15-19): none, step, f1, f2, f3, f4")
-      ->check(CLI::IsMember({"none", "step", "f1", "f2", "f3", "f4"}));
+      ->check(CLI::IsMember(distance_function_names()));
   cmd->add_option("--distance-k", o->params.distance.k, "Step function edge k (fraction of the volume diagonal)")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--distance-high", o->params.distance.high, "Weight at the entry / before k")->check(CLI::Range(0.0, 1.0));
@@ -265,9 +267,9 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
   cmd->add_option("--max-iterations", o->params.das.max_iterations, "DAS bisection iteration cap")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--step-gradient", o->step_gradient, "DAS step gradient: nearest (the paper) or trilinear")
-      ->check(CLI::IsMember({"nearest", "trilinear"}));
+      ->check(CLI::IsMember(filter_names()));
   cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
-      ->check(CLI::IsMember({"trilinear", "nearest"}));
+      ->check(CLI::IsMember(filter_names()));
   cmd->add_option("--preset", o->tf.preset,
                   "ct-bone, ct-soft, ct-angio, ct-lung (HU); mr-default, mr-mip, gray, gray-mip (foreground "
                   "percentiles); or a clinical preset with its shading and blend mode (CT-Bone, CT-MIP, "
@@ -309,7 +311,6 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
       ->check(CLI::Range(0.0, 50.0));
   cmd->add_flag("--strict", o->strict, "Exit 1 when the image is empty (nothing visible was met), after the warning");
   cmd->add_option("--float-output", o->float_output, "Also write the premultiplied float RGBA image");
-  cmd->add_flag("--stats", o->stats, "Print counters and stage times (always on without --json)");
   cmd->add_flag("--json", o->json, "Print counters and stage times as one JSON object");
 }
 

@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "commands.h"
+#include "render_command.h"
 #include "dasray/render.h"
 #include "render_settings.h"
 #include "volume_source.h"
