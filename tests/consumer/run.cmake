@@ -13,7 +13,14 @@ function(run)
 endfunction()
 
 set(here ${CMAKE_CURRENT_LIST_DIR})
-set(configure ${CMAKE_COMMAND} -S ${here} -B ${WORK}/build -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
+# add_subdirectory compiles the whole library again: at -O0 that takes a third of a Release
+# build's time, and this test checks the build's wiring, not the library's speed.
+if(MODE STREQUAL "find_package")
+  set(build_type Release)
+else()
+  set(build_type Debug)
+endif()
+set(configure ${CMAKE_COMMAND} -S ${here} -B ${WORK}/build -G ${GENERATOR} -DCMAKE_BUILD_TYPE=${build_type}
   -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DDASRAY_CONSUMER=${MODE})
 if(MODE STREQUAL "find_package")
   file(REMOVE_RECURSE ${WORK}/prefix)
