@@ -167,7 +167,10 @@ json settings_summary(const RenderParams& p) {
           {"enhance", p.enhance},
           {"d1", p.das.d1},
           {"d2", p.das.d2},
-          {"d_material", p.das.d_material}};
+          {"d_material", p.das.d_material},
+          {"das_rule", das_rule_name(p.das.rule)},
+          {"das_tolerance", p.das.tolerance},
+          {"preintegrate", p.preintegrate}};
 }
 
 // One config on one dataset+view while its renders run. The configs of a view take turns,

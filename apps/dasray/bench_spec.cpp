@@ -88,6 +88,12 @@ const std::vector<std::pair<std::string, KeyApplier>>& config_keys() {
        [](const json& v, RenderParams& p, const std::string& w) { p.das.epsilon = float(number(v, w, 1e-6, 64)); }},
       {"max_iterations",
        [](const json& v, RenderParams& p, const std::string& w) { p.das.max_iterations = integer(v, w, 0, 64); }},
+      {"das_rule", [](const json& v, RenderParams& p, const std::string& w) {
+         p.das.rule = rethrown_at(w, [&] { return parse_das_rule(text(v, w), w); });
+       }},
+      {"das_tolerance",
+       [](const json& v, RenderParams& p, const std::string& w) { p.das.tolerance = float(number(v, w, 1e-6, 1)); }},
+      {"preintegrate", [](const json& v, RenderParams& p, const std::string& w) { p.preintegrate = boolean(v, w); }},
       {"step_gradient", [](const json& v, RenderParams& p, const std::string& w) {
          p.das.step_gradient = rethrown_at(w, [&] { return parse_filter(text(v, w)); });
        }},

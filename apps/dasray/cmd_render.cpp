@@ -35,6 +35,7 @@ struct RenderOptions {
   std::string mode = "fixed";
   std::string filter = "trilinear";
   std::string step_gradient = "nearest";
+  std::string das_rule = "paper";
   std::string distance = "none";
   TransferChoice tf;
   std::string presets_file;  // --presets-file: a Slicer presets.xml for --preset
@@ -111,6 +112,7 @@ void prepare_params(RenderOptions& o) {
   p.height = height;
   p.mode = parse_render_mode(o.mode, "--mode");
   p.das.step_gradient = parse_filter(o.step_gradient, "--step-gradient");
+  p.das.rule = parse_das_rule(o.das_rule, "--das-rule");
   p.distance.fn = parse_distance_function(o.distance);
   p.filter = parse_filter(o.filter, "--filter");
   p.jitter = !o.no_jitter;
@@ -249,6 +251,16 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
   cmd->add_option("--d-material", o->params.das.d_material,
                   "DAS largest step inside non-transparent material (voxels; 0 = D2, the paper)")
       ->check(CLI::Range(0.0, 64.0));
+  cmd->add_option("--das-rule", o->das_rule,
+                  "DAS step rule: paper (eq. 8-9 with --d-material, the paper's tables) or bounded (the longest "
+                  "step a per-block gradient bound certifies within --das-tolerance)")
+      ->check(CLI::IsMember({"paper", "bounded"}));
+  cmd->add_option("--das-tolerance", o->params.das.tolerance,
+                  "Bounded DAS rule: largest opacity error of one piece, weighted by the transmittance in front")
+      ->check(CLI::Range(1e-6, 1.0));
+  cmd->add_flag("--preintegrate", o->params.preintegrate,
+                "Pre-integrated classification (fixed, das): each segment between two samples is classified from "
+                "both end values, exact for a linearly varying value");
   cmd->add_flag("--shade-on-the-fly", o->shade_on_the_fly,
                 "Shade with central differences of the reconstructed field at each sample instead of the trilinear gradient table");
   cmd->add_flag("--enhance", o->params.enhance,

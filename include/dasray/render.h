@@ -9,6 +9,7 @@
 
 #include "dasray/brick.h"
 #include "dasray/camera.h"
+#include "dasray/das_rule.h"
 #include "dasray/distance_function.h"
 #include "dasray/fuzzy.h"
 #include "dasray/image.h"
@@ -36,6 +37,10 @@ struct DasParams {
   float epsilon = 0.01f;  // bisection stops when the bracket is shorter (voxels)
   int max_iterations = 10;  // bisection cap (Algorithm 1's "Total")
   Filter step_gradient = Filter::nearest;  // the paper takes the nearest table entry
+  // The step rule (das_rule.h). bounded ignores d_material and step_gradient: its step comes
+  // from a per-block gradient bound and `tolerance`, the largest opacity error of a piece.
+  DasRule rule = DasRule::paper;
+  float tolerance = 0.02f;
 };
 
 // Blinn–Phong with a headlight (light at the eye, so the half vector is the view vector).
@@ -80,6 +85,9 @@ struct RenderParams {
   double isovalue = std::numeric_limits<double>::quiet_NaN();  // iso mode; NaN: TF's first opaque value
   int iso_refine_iterations = 12;
   DasParams das;
+  // Pre-integrated classification (preintegration.h) for fixed and das: each segment between
+  // two samples is classified from both end values, exactly for a linear value.
+  bool preintegrate = false;
   // §3.1 preprocessing: fuzzy-enhance a copy of the volume first (timed as preprocessing).
   // Its automatic threshold then becomes the isovalue when `isovalue` is NaN.
   bool enhance = false;

@@ -13,6 +13,7 @@
 
 #include "dasray/das.h"
 #include "dasray/gradient_table.h"
+#include "dasray/preintegration.h"
 #include "march.h"
 
 namespace dasray {
@@ -23,6 +24,7 @@ struct DasPiece {
   float length;         // mm
   float weight;         // depth weight (eq. 15–19)
   std::uint32_t entry;  // its TF table entry
+  SegmentClass cls;     // --preintegrate: the piece's class from both end values (entry unused)
 };
 
 // das (first_hit_only = false): pieces are classified and composited; early termination is
@@ -58,8 +60,16 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     int m = 0;
     auto add_piece = [&](float t_piece, float length, std::uint32_t e) {
       const float w = depth_weight(ctx, t_piece, t0);
-      pieces[m++] = {ray.at(t_piece), length, w, e};
+      pieces[m++] = {ray.at(t_piece), length, w, e, {}};
       tau += optical_depth_mm(ctx, table.entries[e].a, length, w);
+      if (tau >= ctx.termination_depth_mm) opaque = done = true;
+    };
+    // --preintegrate: the piece from value va to vb, shaded at its midpoint (or at `at`).
+    auto add_segment = [&](float ta, float tb, float va, float vb, float at) {
+      const float w = depth_weight(ctx, ta, t0);
+      const SegmentClass c = ctx.preintegration->segment(va, vb);
+      pieces[m++] = {ray.at(at), tb - ta, w, 0, c};
+      tau += optical_depth_mm(ctx, c.a, tb - ta, w);
       if (tau >= ctx.termination_depth_mm) opaque = done = true;
     };
     while (m < kChunk && t < t1 && !done) {
@@ -91,10 +101,16 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
         }
         // The crossing splits the segment: the near part keeps the near value, the far part
         // starts exactly on the isosurface and is shaded there.
-        add_piece(t, c.t - t, entry_v);
-        if (!done) add_piece(c.t, tn - c.t, table.index(vn));
+        if (ctx.preintegration) {
+          add_segment(t, c.t, v, T, 0.5f * (t + c.t));
+          if (!done) add_segment(c.t, tn, T, vn, c.t);
+        } else {
+          add_piece(t, c.t - t, entry_v);
+          if (!done) add_piece(c.t, tn - c.t, table.index(vn));
+        }
       } else if (!first_hit_only) {
-        add_piece(t, tn - t, entry_v);
+        if (ctx.preintegration) add_segment(t, tn, v, vn, 0.5f * (t + tn));
+        else add_piece(t, tn - t, entry_v);
       }
       t = tn;
       v = vn;
@@ -103,7 +119,7 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     const std::uint64_t c1 = stage_ticks();
     // Drawing: shade and composite the pieces front to back (eq. 12–14).
     for (int i = 0; i < m; ++i) {
-      const Rgba& entry = table.entries[pieces[i].entry];
+      const Rgba& entry = ctx.preintegration ? pieces[i].cls : table.entries[pieces[i].entry];
       if (entry.a <= 0.0f || pieces[i].length <= 0.0f) continue;
       const float alpha =
           (1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm)) * pieces[i].weight;

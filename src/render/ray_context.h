@@ -9,6 +9,9 @@
 namespace dasray {
 
 class GradientTable;
+class PreintegrationTable;
+class SigmaRange;
+class DasBoundGrid;
 
 // A ray transformed into index space: p_index(t) = origin + direction * t, t in world mm.
 struct IndexRay {
@@ -50,6 +53,12 @@ struct RayContext {
   // DAS, converted to mm.
   float das_d1_mm = 0, das_d2_mm = 0, das_material_mm = 0, das_epsilon_mm = 0;
   int das_max_iterations = 10;
+  // --preintegrate (fixed and das): segments classified from both end values; nullptr: off.
+  const PreintegrationTable* preintegration = nullptr;
+  // --das-rule bounded: the block bounds and the extinction ranges it reads; nullptr: paper.
+  const DasBoundGrid* das_bounds = nullptr;
+  const SigmaRange* sigma_range = nullptr;
+  float das_tolerance = 0;
   // Eq. 15–19 depth weighting; s = (t - t_enter) / diagonal_mm.
   DistanceParams distance;
   bool distance_weighted = false;

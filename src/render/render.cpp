@@ -22,6 +22,11 @@
 #include "march.h"
 #include "brick_march.h"
 #include "march_das.h"
+#include "march_das_bounded.h"
+#include "march_preintegrated.h"
+#include "das_bounded_rule.h"
+#include "dasray/das_bounds.h"
+#include "dasray/preintegration.h"
 #include "march_gradient_opacity.h"
 #include "march_projection.h"
 #include "packet/packet_batch.h"
@@ -67,6 +72,7 @@ void validate(const RenderParams& p) {
   if (!(d.d_material >= 0)) bad("DAS material step: expected >= 0 voxels");
   if (!(d.epsilon > 0) || d.max_iterations < 0 || d.max_iterations > 64)
     bad("DAS bisection: expected epsilon > 0 and 0..64 iterations");
+  if (!(d.tolerance > 0 && d.tolerance <= 1)) bad("DAS tolerance " + std::to_string(d.tolerance) + ": expected (0, 1]");
 }
 
 // The preprocessing stage of the baseline: classification table and ray-space constants.
@@ -180,6 +186,8 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
     // Bricks of a sort-last render and gradient-magnitude opacity have their own scalar loops.
     if (p.brick || ctx.gradient_opacity) return false;
+    // Pre-integration and the bounded DAS rule run on the scalar path (so far).
+    if (ctx.preintegration || ctx.das_bounds) return false;
     const bool mip = p.mode == RenderMode::mip, das = is_das(p.mode);
     const bool table_shading = !ctx.shading.enabled || ctx.shading_table != nullptr;
     if (!mip && !table_shading) return false;
@@ -288,7 +296,9 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           out = march_brick(field, ctx, ray, view, float(t_enter), float(t_exit), offset, p.mode, &counters);
         } else switch (p.mode) {
           case RenderMode::fixed:
-            out = ctx.gradient_opacity
+            out = ctx.preintegration
+                      ? march_fixed_preintegrated(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
+                  : ctx.gradient_opacity
                       ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
                       : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
@@ -307,6 +317,10 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           case RenderMode::das:
           case RenderMode::das_iso: {
             const bool first_hit = p.mode == RenderMode::das_iso;
+            if (ctx.das_bounds) {
+              out = march_das_bounded(field, ctx, ray, view, float(t_enter), float(t_exit), offset, first_hit, &counters);
+              break;
+            }
             out = p.das.step_gradient == Filter::nearest
                       ? march_das<Field, Filter::nearest>(field, *gradients, ctx, ray, view, float(t_enter),
                                                           float(t_exit), offset, first_hit, &counters)
@@ -470,6 +484,26 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     occupancy = CellOccupancy(*cells, table, rule);
     ctx.skipper = make_skipper(*cells, occupancy, *source);
   }
+  // Pre-integration and the bounded rule's tables (timed as preprocessing).
+  PreintegrationTable preintegration;
+  SigmaRange sigma_range;
+  DasBoundGrid das_bounds;
+  if (params.preintegrate || (is_das(params.mode) && params.das.rule == DasRule::bounded)) {
+    if (params.brick) throw Error(ErrorKind::unsupported, "brick: --preintegrate and --das-rule bounded render whole volumes only");
+    if (params.preintegrate && ctx.gradient_opacity)
+      throw Error(ErrorKind::unsupported, "--preintegrate: not with gradient-magnitude opacity");
+  }
+  if (params.preintegrate && (params.mode == RenderMode::fixed || params.mode == RenderMode::das)) {
+    preintegration = PreintegrationTable(table);
+    ctx.preintegration = &preintegration;
+  }
+  if (is_das(params.mode) && params.das.rule == DasRule::bounded) {
+    das_bounds = DasBoundGrid(*source);
+    sigma_range = SigmaRange(table);
+    ctx.das_bounds = &das_bounds;
+    ctx.sigma_range = &sigma_range;
+    ctx.das_tolerance = params.das.tolerance;
+  }
   const double preprocess_ms = ms_since(start);
   // DAS bricks march in the brick's own index space: the crop box moves with it.
   const RenderParams shifted = params.brick && is_das(params.mode) ? shift_crop(params) : RenderParams{};
@@ -489,7 +523,12 @@ RenderResult render_analytic(const Volume& geometry, const WorldField& field, co
   if (is_das(params.mode))
     throw Error(ErrorKind::unsupported, "the analytic reference renders fixed, mip and iso modes only");
   const TfTable table = TfTable::build(tf, tf.value_lo(), tf.value_hi());
-  const RayContext ctx = make_context(geometry, tf, params, table, params.isovalue);
+  RayContext ctx = make_context(geometry, tf, params, table, params.isovalue);
+  PreintegrationTable preintegration;
+  if (params.preintegrate && params.mode == RenderMode::fixed && !ctx.gradient_opacity) {
+    preintegration = PreintegrationTable(table);
+    ctx.preintegration = &preintegration;
+  }
   const Dims d = geometry.dims();
   const AnalyticField analytic{&field, geometry.origin_mm(), geometry.direction(), geometry.spacing_mm(),
                                {float(d.x - 1), float(d.y - 1), float(d.z - 1)}};

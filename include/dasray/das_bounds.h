@@ -1,0 +1,49 @@
+#pragma once
+// The data the bounded DAS rule needs per block of the volume, built once per volume like
+// the gradient table: an upper bound on how fast the trilinear field can change.
+//
+// Inside one trilinear cell, d f / d x is the bilinear blend of the cell's four forward
+// differences along x, so |d f / d x| <= Dx, the largest of them (likewise y, z), and along
+// any unit index-space direction u, |grad f . u| <= |u| sqrt(Dx^2 + Dy^2 + Dz^2). A block
+// stores that bound for the cells of its 2^3 voxels and of its 26 neighbour blocks, so it
+// holds for every point a step of up to kReach voxels (index units along each axis; a step
+// measured in smallest-spacing voxels never moves further along any axis) from anywhere in
+// the block can reach. Positions clamp to the grid as sampling does; the field is constant
+// outside, so the bound holds there too. A NaN voxel makes its blocks unbounded.
+#include <cstdint>
+#include <vector>
+
+#include "dasray/sampling.h"
+#include "dasray/volume.h"
+
+namespace dasray {
+
+class DasBoundGrid {
+ public:
+  static constexpr int kBlockShift = 1;
+  static constexpr int kBlock = 1 << kBlockShift;
+  static constexpr float kReach = float(kBlock);  // longest step the bound covers, voxels
+
+  DasBoundGrid() = default;
+  explicit DasBoundGrid(const Volume& volume);
+
+  bool empty() const { return bounds_.empty(); }
+  Dims voxel_dims() const { return dims_; }
+  // The bound (value per index unit) for a point at index-space position p.
+  float at(Vec3f p) const {
+    const int bx = block_of(p.x, max_x_), by = block_of(p.y, max_y_), bz = block_of(p.z, max_z_);
+    return bounds_[std::size_t(bx) + std::size_t(bx_) * (std::size_t(by) + std::size_t(by_) * std::size_t(bz))];
+  }
+
+ private:
+  static int block_of(float x, float max) {
+    x = x < 0.0f ? 0.0f : (x > max ? max : x);
+    return static_cast<int>(x) >> kBlockShift;
+  }
+  std::vector<float> bounds_;
+  int bx_ = 0, by_ = 0, bz_ = 0;
+  float max_x_ = 0, max_y_ = 0, max_z_ = 0;
+  Dims dims_;
+};
+
+}  // namespace dasray
