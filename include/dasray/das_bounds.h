@@ -4,8 +4,8 @@
 //
 // Inside one trilinear cell, d f / d x is the bilinear blend of the cell's four forward
 // differences along x, so |d f / d x| <= Dx, the largest of them (likewise y, z), and along
-// any unit index-space direction u, |grad f . u| <= |u| sqrt(Dx^2 + Dy^2 + Dz^2). A block
-// stores that bound for the cells of its 2^3 voxels and of its 26 neighbour blocks, so it
+// an index-space direction u, |grad f . u| <= |u_x| Dx + |u_y| Dy + |u_z| Dz. A block
+// stores (Dx, Dy, Dz) over the cells of its 2^3 voxels and of its 26 neighbour blocks, so it
 // holds for every point a step of up to kReach voxels (index units along each axis; a step
 // measured in smallest-spacing voxels never moves further along any axis) from anywhere in
 // the block can reach. Positions clamp to the grid as sampling does; the field is constant
@@ -29,10 +29,16 @@ class DasBoundGrid {
 
   bool empty() const { return bounds_.empty(); }
   Dims voxel_dims() const { return dims_; }
-  // The bound (value per index unit) for a point at index-space position p.
-  float at(Vec3f p) const {
+  // (Dx, Dy, Dz) for a point at index-space position p: the rate of change along an index
+  // direction u is at most |u_x| Dx + |u_y| Dy + |u_z| Dz (bound_along).
+  Vec3f at(Vec3f p) const {
     const int bx = block_of(p.x, max_x_), by = block_of(p.y, max_y_), bz = block_of(p.z, max_z_);
     return bounds_[std::size_t(bx) + std::size_t(bx_) * (std::size_t(by) + std::size_t(by_) * std::size_t(bz))];
+  }
+  // The bound at p along the index-space vector `abs_u` (component magnitudes).
+  float bound_along(Vec3f p, Vec3f abs_u) const {
+    const Vec3f d = at(p);
+    return d.x * abs_u.x + d.y * abs_u.y + d.z * abs_u.z;
   }
 
  private:
@@ -40,7 +46,7 @@ class DasBoundGrid {
     x = x < 0.0f ? 0.0f : (x > max ? max : x);
     return static_cast<int>(x) >> kBlockShift;
   }
-  std::vector<float> bounds_;
+  std::vector<Vec3f> bounds_;
   int bx_ = 0, by_ = 0, bz_ = 0;
   float max_x_ = 0, max_y_ = 0, max_z_ = 0;
   Dims dims_;

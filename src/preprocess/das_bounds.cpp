@@ -15,7 +15,7 @@ int blocks_along(std::int64_t voxels) { return static_cast<int>(((voxels - 1) >>
 // Largest forward difference along each axis over the cells whose lower corner lies in the
 // block (each cell's 4 edges per axis), clamped to the grid like the sampling.
 template <class T>
-float block_bound(const GridView<T>& g, int bx, int by, int bz) {
+Vec3f block_bound(const GridView<T>& g, int bx, int by, int bz) {
   constexpr int s = DasBoundGrid::kBlock;
   const int x0 = bx * s, y0 = by * s, z0 = bz * s;
   const int cx1 = std::min(x0 + s - 1, std::max(g.nx - 2, 0));
@@ -38,9 +38,9 @@ float block_bound(const GridView<T>& g, int bx, int by, int bz) {
         d[1] = std::max(d[1], dy);
         d[2] = std::max(d[2], dz);
       }
-  if (nan) return INFINITY;
+  if (nan) return {INFINITY, INFINITY, INFINITY};
   // Rounded up by a hair so float rounding in the callers never undercuts the true bound.
-  return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * 1.0001f;
+  return {d[0] * 1.0001f, d[1] * 1.0001f, d[2] * 1.0001f};
 }
 
 }  // namespace
@@ -50,7 +50,7 @@ DasBoundGrid::DasBoundGrid(const Volume& volume) : dims_(volume.dims()) {
   bx_ = blocks_along(d.x), by_ = blocks_along(d.y), bz_ = blocks_along(d.z);
   max_x_ = float(d.x - 1), max_y_ = float(d.y - 1), max_z_ = float(d.z - 1);
   const std::size_t count = std::size_t(bx_) * by_ * bz_;
-  std::vector<float> raw(count);
+  std::vector<Vec3f> raw(count);
   visit_scalar(volume.type(), [&](auto tag) {
     using T = decltype(tag);
     const GridView<T> g(volume);
@@ -62,19 +62,21 @@ DasBoundGrid::DasBoundGrid(const Volume& volume) : dims_(volume.dims()) {
   });
   // Dilate over the 26 neighbours, one axis at a time (max is separable).
   auto idx = [&](int x, int y, int z) { return std::size_t(x) + std::size_t(bx_) * (std::size_t(y) + std::size_t(by_) * z); };
-  std::vector<float> tmp(count);
+  std::vector<Vec3f> tmp(count);
   const int n[3] = {bx_, by_, bz_};
   for (int axis = 0; axis < 3; ++axis) {
-    const std::vector<float>& src = raw;
+    const std::vector<Vec3f>& src = raw;
     tbb::parallel_for(0, bz_, [&](int z) {
       for (int y = 0; y < by_; ++y)
         for (int x = 0; x < bx_; ++x) {
           int c[3] = {x, y, z};
-          float m = src[idx(x, y, z)];
+          Vec3f m = src[idx(x, y, z)];
           for (int o = -1; o <= 1; o += 2) {
             int q[3] = {c[0], c[1], c[2]};
             q[axis] += o;
-            if (q[axis] >= 0 && q[axis] < n[axis]) m = std::max(m, src[idx(q[0], q[1], q[2])]);
+            if (q[axis] < 0 || q[axis] >= n[axis]) continue;
+            const Vec3f& b = src[idx(q[0], q[1], q[2])];
+            m = {std::max(m.x, b.x), std::max(m.y, b.y), std::max(m.z, b.z)};
           }
           tmp[idx(x, y, z)] = m;
         }

@@ -35,10 +35,9 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
   const float T = ctx.isovalue, vox = ctx.voxel_mm;
   const float d1 = ctx.das_d1_mm / vox;
   const float d2 = min_of(ctx.das_d2_mm / vox, DasBoundGrid::kReach);
-  // Index-space distance per voxel of path: turns the bound (per index unit) into value per
-  // voxel of path along this ray.
-  const float index_per_voxel =
-      std::sqrt(ray.direction.x * ray.direction.x + ray.direction.y * ray.direction.y + ray.direction.z * ray.direction.z) * vox;
+  // The index-space displacement per voxel of path, per axis: turns the block bound into
+  // value per voxel of path along this ray.
+  const Vec3f abs_u{std::fabs(ray.direction.x) * vox, std::fabs(ray.direction.y) * vox, std::fabs(ray.direction.z) * vox};
   const auto f = [&](float t) { return field.value(ray.at(t)) - T; };
   const RayInverse inverse(ray);
   float cell_end = -INFINITY;
@@ -77,7 +76,7 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
     };
     while (m < kChunk && t < t1 && !done) {
       const float run_end = skip_empty(t);
-      const BoundedStepInput in{v, T, bounds.at(ray.at(t)) * index_per_voxel, transmittance, d1, d2,
+      const BoundedStepInput in{v, T, bounds.bound_along(ray.at(t), abs_u), transmittance, d1, d2,
                                 ctx.das_tolerance, !first_hit_only};
       const float step = bounded_das_step(in, *ctx.sigma_range) * vox;
       // Past an empty run the bound of its start no longer speaks for the chord, so the step

@@ -1,0 +1,219 @@
+// The bounded DAS rule: the block bound holds, no step the rule certifies holds an isovalue
+// crossing that a fine fixed-step search finds, the error estimate of each piece holds
+// against the piece sub-stepped finely, and --das-rule paper is today's image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "dasray/das_bounds.h"
+#include "dasray/io.h"
+#include "dasray/phantom.h"
+#include "dasray/preintegration.h"
+#include "dasray/render.h"
+#include "dasray/sampling.h"
+#include "render/das_bounded_rule.h"
+#include "test_support.h"
+
+using namespace dasray;
+
+namespace {
+
+// A volume, a transfer function and an isovalue to walk rays through.
+struct Scene {
+  Volume volume;
+  TransferFunction tf;
+  float isovalue;
+};
+
+Scene phantom_scene() {
+  Volume v = make_shepp_logan(64);
+  TransferFunction tf({{0.15, {0.5f, 0.5f, 0.5f, 0.0f}}, {0.3, {0.9f, 0.8f, 0.7f, 0.2f}}, {1.0, {1, 1, 1, 0.6f}}});
+  return {std::move(v), tf, 0.15f};
+}
+
+// Value at index position p, through the same trilinear reconstruction the renderer uses.
+float value_at(const Volume& v, Vec3f p) {
+  return visit_scalar(v.type(), [&](auto tag) {
+    using T = decltype(tag);
+    return sample_trilinear(GridView<T>(v), p);
+  });
+}
+
+Vec3f random_direction(std::mt19937& rng) {
+  std::normal_distribution<float> n(0, 1);
+  Vec3f d{n(rng), n(rng), n(rng)};
+  const float l = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+  return {d.x / l, d.y / l, d.z / l};
+}
+
+Vec3f random_point(std::mt19937& rng, const Volume& v) {
+  const Dims d = v.dims();
+  std::uniform_real_distribution<float> x(0, float(d.x - 1)), y(0, float(d.y - 1)), z(0, float(d.z - 1));
+  return {x(rng), y(rng), z(rng)};
+}
+
+Vec3f along(Vec3f p, Vec3f u, float s) { return {p.x + u.x * s, p.y + u.y * s, p.z + u.z * s}; }
+Vec3f abs_of(Vec3f u) { return {std::fabs(u.x), std::fabs(u.y), std::fabs(u.z)}; }
+
+void check_bound_holds(const Scene& s) {
+  const DasBoundGrid bounds(s.volume);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> reach(0, DasBoundGrid::kReach);
+  int tight = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
+    const float h = reach(rng);
+    const float change = std::fabs(value_at(s.volume, along(p, u, h)) - value_at(s.volume, p));
+    const float bound = bounds.bound_along(p, abs_of(u)) * h;
+    ASSERT_LE(change, bound * 1.0001f + 1e-4f) << "at " << p.x << "," << p.y << "," << p.z << " h " << h;
+    tight += change > 0.5f * bound;
+  }
+  EXPECT_GT(tight, 0) << "the bound is never within 2x of the change: too loose to be useful";
+}
+
+// Walks random rays with the bounded rule (values and bounds as the march reads them) and
+// compares its steps with a fine fixed-step crossing search (0.01 voxel).
+void check_no_crossing_skipped(const Scene& s, bool composite) {
+  const DasBoundGrid bounds(s.volume);
+  const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
+  const SigmaRange sigma(table);
+  std::mt19937 rng(2);
+  const float T = s.isovalue, d1 = 0.25f, d2 = 2.0f;
+  int crossings = 0, certified_misses = 0, thin_pairs = 0;
+  for (int r = 0; r < 400; ++r) {
+    const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
+    const float length = 40;
+    float t = 0, v = value_at(s.volume, p);
+    while (t < length) {
+      const BoundedStepInput in{v, T, bounds.bound_along(along(p, u, t), abs_of(u)), 1.0f, d1, d2, 0.02f, composite};
+      const float h = bounded_das_step(in, sigma);
+      const float tn = std::min(t + h, length);
+      const float vn = value_at(s.volume, along(p, u, tn));
+      // The fine search inside [t, tn].
+      int inside = 0;
+      float prev = v;
+      for (float q = t + 0.01f; q < tn; q += 0.01f) {
+        const float w = value_at(s.volume, along(p, u, q));
+        inside += (w < T) != (prev < T);
+        prev = w;
+      }
+      inside += (vn < T) != (prev < T);
+      crossings += inside;
+      const bool seen = (v < T) != (vn < T);
+      if (inside > 0 && !seen) {
+        // Only a step clamped to D1 may hold crossings the ends do not show: a feature thinner than D1.
+        if (h > d1 * 1.0001f) ++certified_misses;
+        else ++thin_pairs;
+      }
+      t = tn;
+      v = vn;
+    }
+  }
+  std::printf("crossings %d, missed in certified steps %d, pairs thinner than D1 %d\n", crossings, certified_misses,
+              thin_pairs);
+  EXPECT_GT(crossings, 100) << "the rays should meet the isosurface";
+  EXPECT_EQ(certified_misses, 0);
+  EXPECT_LE(thin_pairs, crossings / 50) << "more than 2% of the crossings sat in pairs thinner than D1";
+}
+
+// Each step's piece: its opacity (pre-integrated, and classified by its start value) against
+// the same piece sub-stepped 2000 times, where the rule says the error is within tolerance.
+void check_error_estimate(const Scene& s) {
+  const DasBoundGrid bounds(s.volume);
+  const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
+  const SigmaRange sigma(table);
+  const PreintegrationTable pre(table);
+  std::mt19937 rng(3);
+  const float tol = 0.02f, d1 = 0.25f, d2 = 2.0f;
+  int checked = 0, long_steps = 0;
+  double worst = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
+    const float v = value_at(s.volume, p);
+    const float g = bounds.bound_along(p, abs_of(u));
+    const float h = bounded_das_step({v, s.isovalue, g, 1.0f, d1, d2, tol, true}, sigma);
+    const float estimate = h * sigma.spread(v - g * h, v + g * h);
+    if (estimate > tol) continue;  // clamped at D1 with a larger error: the rule promises nothing
+    const float vn = value_at(s.volume, along(p, u, h));
+    double tau = 0;
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) tau += table.lookup(value_at(s.volume, along(p, u, h * (k + 0.5f) / n))).a * h / n;
+    const double fine = 1 - std::exp(-tau);
+    const double preint = 1 - std::exp(-double(pre.segment(v, vn).a) * h);
+    const double start = 1 - std::exp(-double(table.lookup(v).a) * h);
+    const double err = std::max(std::fabs(preint - fine), std::fabs(start - fine));
+    EXPECT_LE(err, estimate + 1e-3) << "piece of " << h << " voxels from value " << v;
+    worst = std::max(worst, err);
+    ++checked;
+    long_steps += h > 1.0f;
+  }
+  std::printf("checked %d pieces (%d longer than 1 voxel), worst opacity error %.4f (tolerance %.2f)\n", checked,
+              long_steps, worst, tol);
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(long_steps, 100);
+}
+
+Scene cranium_scene(const std::filesystem::path& dir) {
+  Volume v = read_volume(dir / "ct_head_invesalius_0051" / "ct0051.nhdr");
+  TransferFunction tf = make_preset("ct-bone", v);
+  const float T = float(tf.first_opaque_value());
+  return {std::move(v), tf, T};
+}
+
+}  // namespace
+
+TEST(DasBounds, BoundHoldsOnThePhantom) { check_bound_holds(phantom_scene()); }
+
+TEST(DasBounds, BoundHoldsOnARealScan) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  check_bound_holds(cranium_scene(dir));
+}
+
+TEST(DasBoundedRule, NeverStepsOverACrossingOnThePhantom) {
+  check_no_crossing_skipped(phantom_scene(), true);
+  check_no_crossing_skipped(phantom_scene(), false);
+}
+
+TEST(DasBoundedRule, NeverStepsOverACrossingOnARealScan) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  check_no_crossing_skipped(cranium_scene(dir), true);
+}
+
+TEST(DasBoundedRule, ErrorEstimateHoldsOnThePhantom) { check_error_estimate(phantom_scene()); }
+
+TEST(DasBoundedRule, ErrorEstimateHoldsOnARealScan) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  check_error_estimate(cranium_scene(dir));
+}
+
+TEST(DasBoundedRule, PaperRuleIsTodaysImageAndBoundedIsNot) {
+  const Volume v = make_shepp_logan(64);
+  const TransferFunction tf = phantom_scene().tf;
+  RenderParams p;
+  p.mode = RenderMode::das;
+  p.width = p.height = 48;
+  const RenderResult today = render(v, tf, p);
+  RenderParams paper = p;
+  paper.das.rule = DasRule::paper;
+  paper.das.tolerance = 0.5f;  // the paper's rule does not read it
+  const RenderResult same = render(v, tf, paper);
+  ASSERT_EQ(today.image.pixels.size(), same.image.pixels.size());
+  EXPECT_EQ(std::memcmp(today.image.pixels.data(), same.image.pixels.data(), today.image.pixels.size() * sizeof(float)), 0);
+  EXPECT_EQ(today.stats.samples, same.stats.samples);
+  RenderParams bounded = p;
+  bounded.das.rule = DasRule::bounded;
+  const RenderResult other = render(v, tf, bounded);
+  EXPECT_NE(std::memcmp(today.image.pixels.data(), other.image.pixels.data(), today.image.pixels.size() * sizeof(float)), 0);
+  EXPECT_GT(other.stats.samples, 0);
+}
+
+TEST(DasBoundedRule, RejectsABadTolerance) {
+  RenderParams p;
+  p.mode = RenderMode::das;
+  p.das.rule = DasRule::bounded;
+  p.das.tolerance = 0;
+  EXPECT_THROW(render(make_shepp_logan(16), phantom_scene().tf, p), Error);
+  EXPECT_THROW(parse_das_rule("sometimes"), Error);
+}
