@@ -40,7 +40,7 @@ struct DasParams {
   // The step rule (das_rule.h). bounded ignores d_material and step_gradient: its step comes
   // from a per-block gradient bound and `tolerance`, the largest opacity error of a piece.
   DasRule rule = DasRule::paper;
-  float tolerance = 0.02f;
+  float tolerance = 0.001f;
 };
 
 // Blinn–Phong with a headlight (light at the eye, so the half vector is the view vector).

@@ -93,7 +93,7 @@ def test_every_cli_render_option_is_a_keyword():
                  "distance_k", "epsilon", "max_iterations", "step_gradient", "filter", "preset", "tf", "window",
                  "level", "view", "azimuth", "elevation", "zoom", "ortho", "crop", "clip", "size", "step",
                  "threads", "iso", "termination_opacity", "no_jitter", "no_early_termination", "no_skip_empty",
-                 "no_shading"):
+                 "no_shading", "preintegrate", "das_rule", "das_tolerance"):
         assert name in keywords, name
     with pytest.raises(ValueError, match="unknown option 'colour'"):
         dasray.render(dasray.phantom("sphere", 8), colour="red")
