@@ -20,8 +20,8 @@ def main():
         if not r.get("reference"):
             runs[(r["dataset"], r["view"], r["config"])] = r
     views = sorted({(d, v) for d, v, _ in runs}, key=lambda x: (x[0], x[1]))
-    print("| dataset / view | config | PSNR dB | SSIM | samples/ray | ms | vs fixed-0.5: ΔPSNR | samples | time | target |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    print("| dataset / view | config | PSNR dB | SSIM | samples/ray | ms | ms without preprocessing | vs fixed-0.5: ΔPSNR | samples | time | target |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for d, v in views:
         base = runs.get((d, v, "fixed-0.5"))
         for c in configs:
@@ -29,7 +29,9 @@ def main():
             if r is None:
                 continue
             ms = r["times_ms"]["total"]
-            row = f"| {d} / {v} | `{c}` | {r['psnr']:.1f} | {r['ssim']:.4f} | {r['samples_per_ray']:.1f} | {ms:.0f} |"
+            march = ms - r["times_ms"]["preprocess"]
+            row = (f"| {d} / {v} | `{c}` | {r['psnr']:.1f} | {r['ssim']:.4f} | {r['samples_per_ray']:.1f} | {ms:.0f} |"
+                   f" {march:.0f} |")
             if base and c != "fixed-0.5":
                 dp = r["psnr"] - base["psnr"]
                 sr = r["samples_per_ray"] / base["samples_per_ray"]
