@@ -1,9 +1,8 @@
 #include "dasray/das_bounds.h"
 
-#include <cstdint>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "dasray/sampling.h"
 #include "util/parallel.h"
