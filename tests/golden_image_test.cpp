@@ -186,9 +186,10 @@ TEST_P(GoldenImage, MatchesFrozenRender) {
   const Image8 frozen = read_png(png);
   ASSERT_EQ(frozen.width, now.width);
   ASSERT_EQ(frozen.height, now.height);
-  if (c.mode.uses_gradient_table)  // the table the PNGs were frozen with: still bit for bit
+  if (c.mode.uses_gradient_table) {  // the table the PNGs were frozen with: still bit for bit
     EXPECT_EQ(render_case(c.scan, c.mode, /*exact_gradients=*/true).pixels, frozen.pixels)
         << png.filename() << ": expected bit-identical with the exact gradient table";
+  }
   if (frozen.pixels == now.pixels) return;  // bit-identical
   EXPECT_FALSE(c.mode.exact) << png.filename() << ": expected bit-identical";
   const GrayImage a = to_gray(frozen), b = to_gray(now);

@@ -149,8 +149,12 @@ TEST(LabelGrid, NearestAcrossGridsKeepsTheWorldPosition) {
         const int l = int(on_scan.value_at(i, j, k));
         EXPECT_EQ(l, label_at_world(labels, p));
         const double d = length(p - centre);
-        if (d < radius - half_diagonal) ASSERT_EQ(l, 1) << i << "," << j << "," << k;
-        if (d > radius + half_diagonal) ASSERT_EQ(l, 0) << i << "," << j << "," << k;
+        if (d < radius - half_diagonal) {
+          ASSERT_EQ(l, 1) << i << "," << j << "," << k;
+        }
+        if (d > radius + half_diagonal) {
+          ASSERT_EQ(l, 0) << i << "," << j << "," << k;
+        }
         ones += l;
         ++checked;
       }
