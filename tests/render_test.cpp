@@ -185,3 +185,25 @@ TEST(Render, EnhanceUsesTheFuzzyThresholdAsIsovalue) {
   EXPECT_LT(r.stats.isovalue, 900.0);
   EXPECT_GT(r.image.at(8, 8, 3), 0.99f);  // the cube is found
 }
+
+// Rays and shading assume orthonormal direction cosines; a library caller that sets a sheared
+// or scaled matrix gets a one-line "unsupported" error, while a rotation renders as usual.
+TEST(FixedStep, ANonOrthonormalDirectionIsRefusedAndARotationIsNot) {
+  Volume v = make_constant({8, 8, 8}, 5.0);
+  const RenderParams p = orthographic_params(9);
+  const TransferFunction tf = constant_tf(5.0, 0.1f);
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  v.set_direction(Mat3::from_columns({c, s, 0}, {-s, c, 0}, {0, 0, 1}));
+  EXPECT_NO_THROW(render(v, tf, p));
+  for (const Mat3& bad : {Mat3::from_columns({1, 0, 0}, {0.2, 1, 0}, {0, 0, 1}),    // sheared
+                          Mat3::from_columns({2, 0, 0}, {0, 1, 0}, {0, 0, 1})}) {   // scaled
+    v.set_direction(bad);
+    try {
+      render(v, tf, p);
+      ADD_FAILURE() << "a non-orthonormal direction rendered";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::unsupported);
+      EXPECT_NE(std::string(e.what()).find("orthonormal"), std::string::npos) << e.what();
+    }
+  }
+}

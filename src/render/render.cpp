@@ -445,11 +445,29 @@ void check_labels(const LabelScene& labels, const Volume& volume, const RenderPa
 
 }  // namespace
 
+// The ray set-up maps world rays into index space with the transpose of the direction matrix and
+// shading takes index-space gradients as world normals: both hold only for orthonormal direction
+// cosines. The readers refuse sheared headers (io/direction.h, the DICOM reader) and Python checks
+// its argument; this catches a library caller's Volume::set_direction with anything else.
+static void check_direction_is_orthonormal(const Mat3& d) {
+  constexpr double kTolerance = 1e-3;  // the readers' tolerance
+  for (int a = 0; a < 3; ++a)
+    for (int b = a; b < 3; ++b) {
+      double dot = 0;
+      for (int i = 0; i < 3; ++i) dot += d.m[i][a] * d.m[i][b];
+      if (!(std::abs(dot - (a == b ? 1.0 : 0.0)) <= kTolerance))
+        throw Error(ErrorKind::unsupported, std::string("volume direction: columns ") + "xyz"[a] + " and " + "xyz"[b] +
+                                                " have dot product " + std::to_string(dot) + ", expected " +
+                                                (a == b ? "1" : "0") + " (orthonormal direction cosines; sheared grids are unsupported)");
+    }
+}
+
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
                     const GradientTable* gradients, const MacrocellGrid* cells) {
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
+  check_direction_is_orthonormal(volume.direction());
   if (params.brick) check_brick(volume, params);
   // Preprocessing: fuzzy enhancement (§3.1), the classification table and, for DAS, the
   // gradient table (eq. 10). An enhanced copy gets its own gradient table.
