@@ -8,6 +8,6 @@ cmake --preset coverage >/dev/null
 cmake --build --preset coverage -- -j"${JOBS:-$(nproc)}"
 find build/coverage -name '*.gcda' -delete
 ctest --preset coverage "$@" || echo "coverage: some tests failed (the figures below still count what ran)"
-gcovr --root . --filter 'src/' --filter 'apps/' --exclude-unreachable-branches --print-summary \
+gcovr --root . --filter 'src/' --filter 'apps/' --exclude-unreachable-branches --gcov-ignore-parse-errors --print-summary \
   --html-details build/coverage/coverage.html --txt build/coverage/coverage.txt build/coverage
 sort -t' ' -k1 build/coverage/coverage.txt | awk '$4 ~ /%$/ && $4+0 < 70 {print "under 70%:", $1, $4}'

@@ -207,3 +207,22 @@ TEST(FixedStep, ANonOrthonormalDirectionIsRefusedAndARotationIsNot) {
     }
   }
 }
+
+// The pre-integrated fixed march (--preintegrate) on a constant medium: every segment is
+// constant-valued, so its opacity must be the plain march's, and the total Beer–Lambert's.
+TEST(FixedStep, PreintegratedConstantMediumMatchesBeerLambert) {
+  const Volume v = make_constant({32, 32, 32}, 5.0);
+  const float a = 0.02f;
+  const double expected = 1.0 - std::pow(1.0 - a, 32.0);
+  for (double step : {0.5, 1.0, 2.0}) {
+    for (bool jitter : {false, true}) {
+      RenderParams p = orthographic_params(33);
+      p.step_voxels = step;
+      p.jitter = jitter;
+      p.preintegrate = true;
+      const RenderResult r = render(v, constant_tf(5.0, a), p);
+      EXPECT_NEAR(r.image.at(16, 16, 3), expected, 1e-3) << "step " << step << " jitter " << jitter;
+      EXPECT_GT(r.stats.samples, 0);
+    }
+  }
+}
