@@ -217,3 +217,19 @@ TEST(DasBoundedRule, RejectsABadTolerance) {
   EXPECT_THROW(render(make_shepp_logan(16), phantom_scene().tf, p), Error);
   EXPECT_THROW(parse_das_rule("sometimes"), Error);
 }
+
+TEST(DasBoundedRule, ACachedBoundGridGivesTheSameImage) {
+  const Volume v = make_shepp_logan(48);
+  const TransferFunction tf = phantom_scene().tf;
+  RenderParams p;
+  p.mode = RenderMode::das;
+  p.das.rule = DasRule::bounded;
+  p.width = p.height = 40;
+  const DasBoundGrid bounds(v);
+  const RenderResult built = render(v, tf, p);
+  const RenderResult cached = render(v, tf, p, nullptr, nullptr, &bounds);
+  EXPECT_EQ(built.image.pixels, cached.image.pixels);
+  EXPECT_EQ(built.stats.samples, cached.stats.samples);
+  const DasBoundGrid other(make_shepp_logan(32));
+  EXPECT_THROW(render(v, tf, p, nullptr, nullptr, &other), Error);
+}

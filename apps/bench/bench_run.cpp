@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "dasray/das_bounds.h"
 #include "dasray/error.h"
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
@@ -144,7 +145,8 @@ struct Prepared {
   TransferFunction tf;
   GradientTable gradients;
   MacrocellGrid cells;
-  double macrocell_ms = 0;
+  DasBoundGrid das_bounds;  // the bounded DAS rule's block bounds, built once like the gradients
+  double macrocell_ms = 0, das_bounds_ms = 0;
   double load_ms = 0, gradient_table_ms = 0;
 };
 
@@ -191,13 +193,13 @@ void render_once(ConfigRun& run, const Prepared& data, bool timed) {
   const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
   run.last = RenderResult{};  // free the last image first, so the peak is this render's
   if (!timed) {
-    run.last = render(data.volume, data.tf, run.params, table, &data.cells);
+    run.last = render(data.volume, data.tf, run.params, table, &data.cells, &data.das_bounds);
     return;
   }
   run.memory_known = reset_peak_memory() && run.memory_known;
   const double resident_before = resident_memory_mib();
   const double cpu_start = process_cpu_ms();
-  run.last = render(data.volume, data.tf, run.params, table, &data.cells);
+  run.last = render(data.volume, data.tf, run.params, table, &data.cells, &data.das_bounds);
   run.cpu_ms.push_back(process_cpu_ms() - cpu_start);
   run.times.push_back(run.last.stats.times);
   const double peak = peak_memory_mib();
@@ -273,6 +275,9 @@ void prepare(Prepared& data, const BenchDataset& d) {
   const auto cells_start = Clock::now();
   data.cells = MacrocellGrid(data.volume);
   data.macrocell_ms = ms_since(cells_start);
+  const auto bounds_start = Clock::now();
+  data.das_bounds = DasBoundGrid(data.volume);
+  data.das_bounds_ms = ms_since(bounds_start);
 }
 
 json dataset_json(const BenchDataset& d, const Prepared* data) {
@@ -291,6 +296,7 @@ json dataset_json(const BenchDataset& d, const Prepared* data) {
   j["gradient_table_ms"] = data->gradient_table_ms;
   j["gradient_table_mib"] = double(data->gradients.bytes()) / (1024.0 * 1024.0);
   j["macrocell_grid_ms"] = data->macrocell_ms;
+  j["das_bound_grid_ms"] = data->das_bounds_ms;
   return j;
 }
 
@@ -333,7 +339,7 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
   json runs = json::array();
   for (const std::size_t index : present) {
     const BenchDataset* d = &spec.datasets[index];
-    Prepared data{d, {}, {}, {}, {}, 0, 0, 0};
+    Prepared data{d, {}, {}, {}, {}, {}, 0, 0, 0, 0};
     prepare(data, *d);
     datasets[index] = dataset_json(*d, &data);
     for (const BenchView& view : spec.views) {

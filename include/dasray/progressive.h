@@ -17,7 +17,7 @@ inline int reduced_side(int side, int divisor) { return side <= divisor ? 1 : (s
 // render. divisor 1 is render() itself. Throws argument for a divisor outside 1..16.
 RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
                                int divisor, const GradientTable* gradients = nullptr,
-                               const MacrocellGrid* cells = nullptr);
+                               const MacrocellGrid* cells = nullptr, const DasBoundGrid* das_bounds = nullptr);
 
 // Bilinear upscale of a premultiplied RGBA image (pixel centres aligned, edges clamped).
 ImageF upscale_bilinear(const ImageF& image, int width, int height);

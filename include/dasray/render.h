@@ -147,13 +147,16 @@ struct RenderResult {
 
 class GradientTable;
 class MacrocellGrid;
+class DasBoundGrid;
 
 // Renders `volume` as seen by a camera fitted to it. The DAS modes need the volume's gradient
-// table and empty-space skipping its macrocell grid: pass ones built earlier from the same
-// volume (an interactive caller keeps them), or nullptr to build them here, timed as
-// preprocessing. Throws argument on bad parameters or a grid built for other dims.
+// table, empty-space skipping its macrocell grid and the bounded DAS rule its block bounds
+// (das_bounds.h): pass ones built earlier from the same volume (an interactive caller keeps
+// them), or nullptr to build them here, timed as preprocessing. Throws argument on bad
+// parameters or a grid built for other dims.
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients = nullptr, const MacrocellGrid* cells = nullptr);
+                    const GradientTable* gradients = nullptr, const MacrocellGrid* cells = nullptr,
+                    const DasBoundGrid* das_bounds = nullptr);
 
 // The slow reference path: the same renderer, but every sample evaluates `field` at the
 // sample's world position (mm) instead of interpolating voxels. `geometry` supplies the box,

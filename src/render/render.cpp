@@ -19,6 +19,7 @@
 #include "brick_march.h"
 #include "march_das.h"
 #include "march_das_bounded.h"
+#include "packet/march_das_bounded_packet.h"
 #include "march_preintegrated.h"
 #include "das_bounded_rule.h"
 #include "dasray/das_bounds.h"
@@ -186,18 +187,23 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
     // Bricks of a sort-last render and gradient-magnitude opacity have their own scalar loops.
     if (p.brick || ctx.gradient_opacity || ctx.labels) return false;
-    // Pre-integration and the bounded DAS rule run on the scalar path (so far).
-    if (ctx.preintegration || ctx.das_bounds) return false;
+    // The bounded DAS rule has its own march in lanes (with or without pre-integration);
+    // pre-integrated fixed steps run on the scalar path.
+    const bool bounded = ctx.das_bounds != nullptr;
+    if (ctx.preintegration && !bounded) return false;
     const bool mip = p.mode == RenderMode::mip, das = is_das(p.mode);
     const bool table_shading = !ctx.shading.enabled || ctx.shading_table != nullptr;
     if (!mip && !table_shading) return false;
     if (ctx.distance_weighted && !mip) return false;
-    if (das && (p.das.step_gradient != Filter::nearest || gradients == nullptr || gradients->empty() ||
-                std::isnan(ctx.isovalue)))
+    if (das && !bounded &&
+        (p.das.step_gradient != Filter::nearest || gradients == nullptr || gradients->empty() ||
+         std::isnan(ctx.isovalue)))
       return false;
     if (!mip && !das && p.mode != RenderMode::fixed) return false;
     const bool shaded = !mip && ctx.shading.enabled;
-    const GradientTable* table = das ? gradients : (shaded ? ctx.shading_table : nullptr);
+    // The paper's rule steps with `gradients` and shades with it; the bounded rule reads
+    // gradients only to shade.
+    const GradientTable* table = das && !bounded ? gradients : (shaded ? ctx.shading_table : nullptr);
     const bool compact = table && table->format() == GradientFormat::compact;
     *scene = {g.voxels, std::is_signed_v<std::remove_cv_t<std::remove_pointer_t<decltype(g.voxels)>>>, g.nx, g.ny, g.nz,
               table && !compact ? table->raw() : nullptr, table ? table->scale() : 1.0f, compact ? table->codes() : nullptr,
@@ -257,7 +263,8 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
             batch.pixel[i] = py * p.width + px;
           }
     packet::BatchOut out;
-    if (is_das(p.mode)) packet::march_das(scene, batch, &out);
+    if (ctx.das_bounds) packet::march_das_bounded(scene, batch, &out);
+    else if (is_das(p.mode)) packet::march_das(scene, batch, &out);
     else packet::march(scene, batch, &out);
     for (int i = 0; i < batch.count; ++i) {
       float* dst = &result.image.pixels[std::size_t(batch.pixel[i]) * 4];
@@ -463,7 +470,7 @@ static void check_direction_is_orthonormal(const Mat3& d) {
 }
 
 RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients, const MacrocellGrid* cells) {
+                    const GradientTable* gradients, const MacrocellGrid* cells, const DasBoundGrid* das_bounds) {
   const Clock::time_point start = Clock::now();
   validate(params);
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
@@ -481,6 +488,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     source = &enhanced;
     gradients = nullptr;
     cells = nullptr;
+    das_bounds = nullptr;
   }
   const TfTable table = params.brick ? TfTable::build(tf, params.brick->value_min, params.brick->value_max)
                                      : TfTable::build(tf, source->value_min(), source->value_max());
@@ -524,7 +532,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   // Pre-integration and the bounded rule's tables (timed as preprocessing).
   PreintegrationTable preintegration;
   SigmaRange sigma_range;
-  DasBoundGrid das_bounds;
+  DasBoundGrid built_bounds;
   if (params.preintegrate || (is_das(params.mode) && params.das.rule == DasRule::bounded)) {
     if (params.brick) throw Error(ErrorKind::unsupported, "brick: --preintegrate and --das-rule bounded render whole volumes only");
     if (params.preintegrate && ctx.gradient_opacity)
@@ -536,9 +544,14 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     ctx.preintegration = &preintegration;
   }
   if (is_das(params.mode) && params.das.rule == DasRule::bounded) {
-    das_bounds = DasBoundGrid(*source);
+    if (das_bounds != nullptr && !(das_bounds->voxel_dims() == source->dims()))
+      throw Error(ErrorKind::argument, "DAS bound grid was built for a volume of other dims");
+    if (das_bounds == nullptr) {
+      built_bounds = DasBoundGrid(*source);
+      das_bounds = &built_bounds;
+    }
     sigma_range = SigmaRange(table);
-    ctx.das_bounds = &das_bounds;
+    ctx.das_bounds = das_bounds;
     ctx.sigma_range = &sigma_range;
     ctx.das_tolerance = params.das.tolerance;
   }
