@@ -8,8 +8,8 @@ import sys
 
 CONFIGS = ["fixed-0.5", "fixed-0.5-no-skip", "fixed-0.5-preint", "fixed-0.5-preint-no-skip", "fixed-1",
            "fixed-1-preint", "das", "das-no-skip", "das-bounded", "das-bounded-no-skip", "das-bounded-preint",
-           "das-bounded-preint-no-skip", "das-bounded-preint-d1-0.25"]
-ADAPTIVE = ["das", "das-bounded", "das-bounded-preint", "das-bounded-preint-d1-0.25"]
+           "das-bounded-preint-no-skip", "das-bounded-preint-d2-4", "das-bounded-preint-d1-0.25"]
+ADAPTIVE = ["das", "das-bounded", "das-bounded-preint", "das-bounded-preint-d2-4", "das-bounded-preint-d1-0.25"]
 
 
 def main():

@@ -206,7 +206,7 @@ TEST(BenchSpec, ShippedSpecsParse) {
   for (const auto& d : builtin.datasets) EXPECT_FALSE(d.phantom.empty()) << d.name << " needs data";
   EXPECT_GE(builtin.configs.size(), 10u);
   const BenchSpec paper = dasray::cli::load_bench_spec(fs::path(DASRAY_BENCH_SPECS) / "paper.json");
-  EXPECT_EQ(paper.datasets.size(), 3u);
+  EXPECT_EQ(paper.datasets.size(), 4u);  // the three real scans and the Shepp-Logan default render
   for (const auto& d : paper.datasets) EXPECT_TRUE(d.optional) << d.name;
   // The same configs in both, so phantom and real-scan numbers line up.
   ASSERT_EQ(paper.configs.size(), builtin.configs.size());

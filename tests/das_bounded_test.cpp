@@ -55,7 +55,6 @@ Vec3f random_point(std::mt19937& rng, const Volume& v) {
 }
 
 Vec3f along(Vec3f p, Vec3f u, float s) { return {p.x + u.x * s, p.y + u.y * s, p.z + u.z * s}; }
-Vec3f abs_of(Vec3f u) { return {std::fabs(u.x), std::fabs(u.y), std::fabs(u.z)}; }
 
 void check_bound_holds(const Scene& s) {
   const DasBoundGrid bounds(s.volume);
@@ -66,7 +65,9 @@ void check_bound_holds(const Scene& s) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float h = reach(rng);
     const float change = std::fabs(value_at(s.volume, along(p, u, h)) - value_at(s.volume, p));
-    const float bound = bounds.bound_along(p, abs_of(u)) * h;
+    ChangeBound walk(bounds, p, BoundRay(u));
+    walk.reach_of(INFINITY, h);
+    const float bound = walk.change_within(h);
     ASSERT_LE(change, bound * 1.0001f + 1e-4f) << "at " << p.x << "," << p.y << "," << p.z << " h " << h;
     tight += change > 0.5f * bound;
   }
@@ -75,19 +76,20 @@ void check_bound_holds(const Scene& s) {
 
 // Walks random rays with the bounded rule (values and bounds as the march reads them) and
 // compares its steps with a fine fixed-step crossing search (0.01 voxel).
-void check_no_crossing_skipped(const Scene& s, bool composite) {
+void check_no_crossing_skipped(const Scene& s, bool composite, float d2) {
   const DasBoundGrid bounds(s.volume);
   const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
   const SigmaRange sigma(table);
   std::mt19937 rng(2);
-  const float T = s.isovalue, d1 = 0.25f, d2 = 2.0f;
+  const float T = s.isovalue, d1 = 0.25f;
   int crossings = 0, certified_misses = 0, thin_pairs = 0;
   for (int r = 0; r < 400; ++r) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float length = 40;
     float t = 0, v = value_at(s.volume, p);
     while (t < length) {
-      const BoundedStepInput in{v, T, bounds.bound_along(along(p, u, t), abs_of(u)), 1.0f, d1, d2, 0.02f, composite};
+      ChangeBound walk(bounds, along(p, u, t), BoundRay(u));
+      const BoundedStepInput in{v, T, &walk, 1.0f, d1, d2, 0.02f, composite};
       const float h = bounded_das_step(in, sigma);
       const float tn = std::min(t + h, length);
       const float vn = value_at(s.volume, along(p, u, tn));
@@ -111,48 +113,64 @@ void check_no_crossing_skipped(const Scene& s, bool composite) {
       v = vn;
     }
   }
-  std::printf("crossings %d, missed in certified steps %d, pairs thinner than D1 %d\n", crossings, certified_misses,
-              thin_pairs);
+  std::printf("D2 %.0f: crossings %d, missed in certified steps %d, pairs thinner than D1 %d\n", d2, crossings,
+              certified_misses, thin_pairs);
   EXPECT_GT(crossings, 100) << "the rays should meet the isosurface";
   EXPECT_EQ(certified_misses, 0);
   EXPECT_LE(thin_pairs, crossings / 50) << "more than 2% of the crossings sat in pairs thinner than D1";
 }
 
-// Each step's piece: its opacity (pre-integrated, and classified by its start value) against
-// the same piece sub-stepped 2000 times, where the rule says the error is within tolerance.
-void check_error_estimate(const Scene& s) {
+// Each step's piece: its opacity and premultiplied colour (pre-integrated, and classified by
+// its start value) against the same piece sub-stepped 2000 times, where the rule says the
+// error is within tolerance: opacity within h (sigma_max - sigma_min), colour within that
+// plus h sigma_max. The tolerances are loose so that visible pieces longer than D1 pass too.
+void check_error_estimate(const Scene& s, float tol) {
   const DasBoundGrid bounds(s.volume);
   const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
   const SigmaRange sigma(table);
   const PreintegrationTable pre(table);
   std::mt19937 rng(3);
-  const float tol = 0.02f, d1 = 0.25f, d2 = 2.0f;
-  int checked = 0, long_steps = 0;
-  double worst = 0;
+  const float d1 = 0.25f, d2 = 2.0f;
+  int checked = 0, long_steps = 0, visible = 0;
+  double worst = 0, worst_colour = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float v = value_at(s.volume, p);
-    const float g = bounds.bound_along(p, abs_of(u));
-    const float h = bounded_das_step({v, s.isovalue, g, 1.0f, d1, d2, tol, true}, sigma);
-    const float estimate = h * sigma.spread(v - g * h, v + g * h);
-    if (estimate > tol) continue;  // clamped at D1 with a larger error: the rule promises nothing
+    ChangeBound walk(bounds, p, BoundRay(u));
+    const float h = bounded_das_step({v, s.isovalue, &walk, 1.0f, d1, d2, tol, true}, sigma);
+    const float reach = walk.change_within(h);
+    float lo, hi;
+    sigma.extremes(v - reach, v + reach, &lo, &hi);
+    const float estimate = h * (hi - lo), colour_estimate = estimate + h * hi;
+    if (colour_estimate > tol) continue;  // clamped at D1 with a larger error: the rule promises nothing
     const float vn = value_at(s.volume, along(p, u, h));
-    double tau = 0;
+    // The fine piece: opacity and premultiplied red, front to back.
+    double tau = 0, red = 0;
     const int n = 2000;
-    for (int k = 0; k < n; ++k) tau += table.lookup(value_at(s.volume, along(p, u, h * (k + 0.5f) / n))).a * h / n;
+    for (int k = 0; k < n; ++k) {
+      const Rgba c = table.lookup(value_at(s.volume, along(p, u, h * (k + 0.5f) / n)));
+      const double a = 1 - std::exp(-double(c.a) * h / n);
+      red += std::exp(-tau) * a * c.r;
+      tau += c.a * h / n;
+    }
     const double fine = 1 - std::exp(-tau);
-    const double preint = 1 - std::exp(-double(pre.segment(v, vn).a) * h);
-    const double start = 1 - std::exp(-double(table.lookup(v).a) * h);
+    const SegmentClass ps = pre.segment(v, vn), ss = table.lookup(v);
+    const double preint = 1 - std::exp(-double(ps.a) * h), start = 1 - std::exp(-double(ss.a) * h);
     const double err = std::max(std::fabs(preint - fine), std::fabs(start - fine));
+    const double colour_err = std::max(std::fabs(preint * ps.r - red), std::fabs(start * ss.r - red));
     EXPECT_LE(err, estimate + 1e-3) << "piece of " << h << " voxels from value " << v;
+    EXPECT_LE(colour_err, colour_estimate + 1e-3) << "piece of " << h << " voxels from value " << v;
     worst = std::max(worst, err);
+    worst_colour = std::max(worst_colour, colour_err);
     ++checked;
     long_steps += h > 1.0f;
+    visible += fine > 1e-3;
   }
-  std::printf("checked %d pieces (%d longer than 1 voxel), worst opacity error %.4f (tolerance %.2f)\n", checked,
-              long_steps, worst, tol);
+  std::printf("checked %d pieces (%d longer than 1 voxel, %d visible), worst opacity error %.4f, colour %.4f "
+              "(tolerance %.2f)\n", checked, long_steps, visible, worst, worst_colour, tol);
   EXPECT_GT(checked, 1000);
   EXPECT_GT(long_steps, 100);
+  EXPECT_GT(visible, 50);
 }
 
 Scene cranium_scene(const std::filesystem::path& dir) {
@@ -172,20 +190,23 @@ TEST(DasBounds, BoundHoldsOnARealScan) {
 }
 
 TEST(DasBoundedRule, NeverStepsOverACrossingOnThePhantom) {
-  check_no_crossing_skipped(phantom_scene(), true);
-  check_no_crossing_skipped(phantom_scene(), false);
+  for (float d2 : {2.0f, 4.0f}) {
+    check_no_crossing_skipped(phantom_scene(), true, d2);
+    check_no_crossing_skipped(phantom_scene(), false, d2);
+  }
 }
 
 TEST(DasBoundedRule, NeverStepsOverACrossingOnARealScan) {
   DASRAY_REQUIRE_SHARED_DATA(dir);
-  check_no_crossing_skipped(cranium_scene(dir), true);
+  check_no_crossing_skipped(cranium_scene(dir), true, 2.0f);
+  check_no_crossing_skipped(cranium_scene(dir), true, 4.0f);
 }
 
-TEST(DasBoundedRule, ErrorEstimateHoldsOnThePhantom) { check_error_estimate(phantom_scene()); }
+TEST(DasBoundedRule, ErrorEstimateHoldsOnThePhantom) { check_error_estimate(phantom_scene(), 0.5f); }
 
 TEST(DasBoundedRule, ErrorEstimateHoldsOnARealScan) {
   DASRAY_REQUIRE_SHARED_DATA(dir);
-  check_error_estimate(cranium_scene(dir));
+  check_error_estimate(cranium_scene(dir), 0.2f);
 }
 
 TEST(DasBoundedRule, PaperRuleIsTodaysImageAndBoundedIsNot) {

@@ -4,12 +4,12 @@
 //
 // Inside one trilinear cell, d f / d x is the bilinear blend of the cell's four forward
 // differences along x, so |d f / d x| <= Dx, the largest of them (likewise y, z), and along
-// an index-space direction u, |grad f . u| <= |u_x| Dx + |u_y| Dy + |u_z| Dz. A block
-// stores (Dx, Dy, Dz) over the cells of its 2^3 voxels and of its 26 neighbour blocks, so it
-// holds for every point a step of up to kReach voxels (index units along each axis; a step
-// measured in smallest-spacing voxels never moves further along any axis) from anywhere in
-// the block can reach. Positions clamp to the grid as sampling does; the field is constant
-// outside, so the bound holds there too. A NaN voxel makes its blocks unbounded.
+// an index-space direction u, |grad f . u| <= |u_x| Dx + |u_y| Dy + |u_z| Dz. A block stores
+// (Dx, Dy, Dz) over the cells whose lower corner lies in its 2^3 voxels, so the bound holds at
+// every point of the block; a ray sums it over the blocks it crosses (ChangeBound in
+// src/render/das_bounded_rule.h). Positions clamp to the grid as sampling does; the field is
+// constant outside along the clamped axis, so the bound holds there too. A NaN voxel makes its
+// blocks unbounded.
 #include <cstdint>
 #include <vector>
 
@@ -22,23 +22,18 @@ class DasBoundGrid {
  public:
   static constexpr int kBlockShift = 1;
   static constexpr int kBlock = 1 << kBlockShift;
-  static constexpr float kReach = float(kBlock);  // longest step the bound covers, voxels
+  static constexpr float kReach = 8.0f;  // longest step the bounded rule takes, voxels
 
   DasBoundGrid() = default;
   explicit DasBoundGrid(const Volume& volume);
 
   bool empty() const { return bounds_.empty(); }
   Dims voxel_dims() const { return dims_; }
-  // (Dx, Dy, Dz) for a point at index-space position p: the rate of change along an index
-  // direction u is at most |u_x| Dx + |u_y| Dy + |u_z| Dz (bound_along).
+  // (Dx, Dy, Dz) of the block holding index-space position p (clamped to the grid): the rate
+  // of change along an index direction u there is at most |u_x| Dx + |u_y| Dy + |u_z| Dz.
   Vec3f at(Vec3f p) const {
     const int bx = block_of(p.x, max_x_), by = block_of(p.y, max_y_), bz = block_of(p.z, max_z_);
     return bounds_[std::size_t(bx) + std::size_t(bx_) * (std::size_t(by) + std::size_t(by_) * std::size_t(bz))];
-  }
-  // The bound at p along the index-space vector `abs_u` (component magnitudes).
-  float bound_along(Vec3f p, Vec3f abs_u) const {
-    const Vec3f d = at(p);
-    return d.x * abs_u.x + d.y * abs_u.y + d.z * abs_u.z;
   }
 
  private:

@@ -60,29 +60,6 @@ DasBoundGrid::DasBoundGrid(const Volume& volume) : dims_(volume.dims()) {
           raw[std::size_t(bx) + std::size_t(bx_) * (std::size_t(by) + std::size_t(by_) * bz)] = block_bound(g, bx, by, bz);
     });
   });
-  // Dilate over the 26 neighbours, one axis at a time (max is separable).
-  auto idx = [&](int x, int y, int z) { return std::size_t(x) + std::size_t(bx_) * (std::size_t(y) + std::size_t(by_) * z); };
-  std::vector<Vec3f> tmp(count);
-  const int n[3] = {bx_, by_, bz_};
-  for (int axis = 0; axis < 3; ++axis) {
-    const std::vector<Vec3f>& src = raw;
-    parallel_for_each(0, bz_, [&](int z) {
-      for (int y = 0; y < by_; ++y)
-        for (int x = 0; x < bx_; ++x) {
-          int c[3] = {x, y, z};
-          Vec3f m = src[idx(x, y, z)];
-          for (int o = -1; o <= 1; o += 2) {
-            int q[3] = {c[0], c[1], c[2]};
-            q[axis] += o;
-            if (q[axis] < 0 || q[axis] >= n[axis]) continue;
-            const Vec3f& b = src[idx(q[0], q[1], q[2])];
-            m = {std::max(m.x, b.x), std::max(m.y, b.y), std::max(m.z, b.z)};
-          }
-          tmp[idx(x, y, z)] = m;
-        }
-    });
-    raw.swap(tmp);
-  }
   bounds_ = std::move(raw);
 }
 

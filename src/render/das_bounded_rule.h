@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "dasray/das_bounds.h"
 #include "dasray/transfer_function.h"
+#include "ray_context.h"
 
 namespace dasray {
 
@@ -33,14 +35,22 @@ class SigmaRange {
   bool empty() const { return table_ == nullptr; }
   // max - min of sigma over every entry a value in [a, b] can classify to.
   float spread(float a, float b) const {
+    float lo, hi;
+    extremes(a, b, &lo, &hi);
+    return hi - lo;
+  }
+  // min and max of sigma over every entry a value in [a, b] can classify to.
+  void extremes(float a, float b, float* lo, float* hi) const {
     const std::uint32_t i = table_->index(a), j = table_->index(b);
-    if (i == j) return 0.0f;
+    if (i == j) {
+      *lo = *hi = table_->entries[i].a;
+      return;
+    }
     const int n = int(table_->entries.size());
     const int k = std::bit_width(unsigned(j - i + 1)) - 1;
     const std::size_t p = std::size_t(k) * n + i, q = std::size_t(k) * n + (j + 1 - (1u << k));
-    const float lo = lo_[p] < lo_[q] ? lo_[p] : lo_[q];
-    const float hi = hi_[p] > hi_[q] ? hi_[p] : hi_[q];
-    return hi - lo;
+    *lo = lo_[p] < lo_[q] ? lo_[p] : lo_[q];
+    *hi = hi_[p] > hi_[q] ? hi_[p] : hi_[q];
   }
 
  private:
@@ -49,33 +59,131 @@ class SigmaRange {
   std::vector<float> lo_, hi_;
 };
 
+// What ChangeBound needs of a ray's direction, computed once per ray. u: the index-space
+// displacement per voxel of path (|u_a| <= 1), so p(s) = p + u s.
+struct BoundRay {
+  Vec3f u, abs_u;
+  float inv[3], stride[3];  // 1 / u_a and the path length between block faces (inf: u_a == 0)
+  BoundRay() : BoundRay(Vec3f{0, 0, 0}) {}
+  explicit BoundRay(Vec3f direction) : u(direction), abs_u{std::fabs(u.x), std::fabs(u.y), std::fabs(u.z)} {
+    const float d[3] = {u.x, u.y, u.z};
+    for (int a = 0; a < 3; ++a) {
+      const bool moves = d[a] != 0.0f && !std::isnan(d[a]);
+      inv[a] = moves ? 1.0f / d[a] : 0.0f;
+      stride[a] = moves ? float(DasBoundGrid::kBlock) / std::fabs(d[a]) : INFINITY;
+    }
+  }
+};
+
+// I(s), the most the value can change along a ray within s voxels of path from p: the sum
+// over the blocks the ray crosses (DasBoundGrid) of each block's rate along the ray times the
+// length inside it, so |g(s) - g(0)| <= I(s). Walked lazily, one block piece at a time, up to
+// kMaxPieces pieces (enough for DasBoundGrid::kReach).
+class ChangeBound {
+ public:
+  static constexpr int kMaxPieces = 20;
+
+  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : grid_(&grid), p_(p), ray_(ray) {
+    const float c[3] = {p.x, p.y, p.z}, d[3] = {ray.u.x, ray.u.y, ray.u.z};
+    constexpr float size = float(DasBoundGrid::kBlock);
+    for (int a = 0; a < 3; ++a) {
+      if (!(ray.stride[a] < INFINITY)) {
+        next_[a] = INFINITY;
+        continue;
+      }
+      // The block face the ray meets first: above c moving up; below it (the one under c
+      // when c lies on a face) moving down.
+      const float b = std::floor(c[a] / size);
+      const float edge = d[a] > 0.0f ? (b + 1.0f) * size : (c[a] == b * size ? b - 1.0f : b) * size;
+      next_[a] = (edge - c[a]) * ray.inv[a];
+    }
+  }
+
+  // The first s <= reach at which I(s) may reach `change` (reach when it never does).
+  float reach_of(float change, float reach) {
+    while (walked_ < reach && total_ < change && n_ < kMaxPieces) walk();
+    float start = 0, before = 0;
+    for (int k = 0; k < n_; ++k) {
+      if (cum_[k] >= change) {
+        const float s = change > before && rate_[k] > 0.0f ? start + (change - before) / rate_[k] : start;
+        return s < reach ? (s > start ? s : start) : reach;
+      }
+      start = end_[k], before = cum_[k];
+    }
+    return walked_ < reach ? walked_ : reach;
+  }
+  // I(s) for s at most reach_of's result.
+  float change_within(float s) const {
+    float start = 0, before = 0;
+    for (int k = 0; k < n_; ++k) {
+      if (s <= end_[k]) return before + rate_[k] * (s - start);
+      start = end_[k], before = cum_[k];
+    }
+    return INFINITY;
+  }
+
+ private:
+  // The next piece: up to the nearest block face, with the rate of the block at its middle.
+  void walk() {
+    const float s_end = min_of(next_[0], min_of(next_[1], next_[2]));
+    const float mid = 0.5f * (walked_ + (s_end < INFINITY ? s_end : walked_ + 1.0f));
+    const Vec3f& u = ray_.u;
+    const Vec3f d = grid_->at({p_.x + u.x * mid, p_.y + u.y * mid, p_.z + u.z * mid});
+    const float rate = d.x * ray_.abs_u.x + d.y * ray_.abs_u.y + d.z * ray_.abs_u.z;
+    total_ = total_ + rate * (s_end - walked_);
+    rate_[n_] = std::isnan(rate) ? INFINITY : rate;
+    if (std::isnan(total_)) total_ = INFINITY;
+    cum_[n_] = total_;
+    end_[n_] = s_end;
+    ++n_;
+    walked_ = s_end;
+    for (int a = 0; a < 3; ++a)
+      if (next_[a] <= s_end) next_[a] += ray_.stride[a];
+  }
+
+  const DasBoundGrid* grid_;
+  Vec3f p_;
+  BoundRay ray_;
+  float next_[3];
+  float walked_ = 0, total_ = 0;
+  int n_ = 0;
+  float end_[kMaxPieces], cum_[kMaxPieces], rate_[kMaxPieces];
+};
+
 struct BoundedStepInput {
   float value;          // g_n, the value at the current sample
   float isovalue;       // T (NaN: no crossing to guard)
-  float bound;          // largest |d value / d s| within reach, value per voxel of path
+  ChangeBound* change;  // I(s) along the ray from the current sample
   float transmittance;  // 1 - the opacity in front of the segment (error weight)
   float d1, d2;         // voxels; d2 already limited to DasBoundGrid::kReach
   float tolerance;      // largest error of the segment's composited opacity
   bool composite = true;  // false (das-iso): only the crossing guard applies
 };
 
-// Voxels. Within a step h the value stays in [g - B h, g + B h] (B the bound), so:
-//  - no crossing of T if |g - T| > B h: the step is at most max(D1, |g - T| / B);
+// Voxels. Within a step h the value stays in [g - I(h), g + I(h)] (ChangeBound), so:
+//  - no crossing of T if I(h) < |g - T|: the step is at most max(D1, the s where I(s) = |g - T|);
 //  - the segment's true optical depth and its pre-integrated (or start-classified) one both
 //    lie in [h sigma_min, h sigma_max] over that value range, so its opacity is off by at
-//    most h (sigma_max - sigma_min), weighted by the transmittance in front of it; the step
-//    halves from D2 until that is within the tolerance or D1 is reached.
+//    most h (sigma_max - sigma_min); its colour, shaded at one point, by at most its opacity,
+//    h sigma_max. Weighted by the transmittance in front of the piece, the step halves from
+//    there until the sum is within the tolerance or D1 is reached.
 inline float bounded_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
-  if (std::isnan(in.value) || std::isnan(in.bound)) return in.d1;
+  if (std::isnan(in.value)) return in.d1;
+  ChangeBound& change = *in.change;
   float h = in.d2;
-  if (!std::isnan(in.isovalue) && in.bound > 0.0f) {
-    const float guard = std::fabs(in.value - in.isovalue) / in.bound;
+  if (!std::isnan(in.isovalue)) {
+    const float guard = change.reach_of(std::fabs(in.value - in.isovalue), in.d2);
     if (guard < h) h = guard > in.d1 ? guard : in.d1;
   }
   if (!in.composite) return h;
+  change.reach_of(INFINITY, h);
   while (h > in.d1) {
-    const float reach = in.bound * h;
-    const float error = in.transmittance * h * sigma.spread(in.value - reach, in.value + reach);
+    const float reach = change.change_within(h);
+    float lo, hi;
+    sigma.extremes(in.value - reach, in.value + reach, &lo, &hi);
+    // Opacity: at most h (hi - lo) off. Colour: the shaded colour (in [0, 1]) may change
+    // anywhere along the piece, so at most its opacity, <= h hi, off.
+    const float error = in.transmittance * h * ((hi - lo) + hi);
     if (error <= in.tolerance) break;
     h = h * 0.5f > in.d1 ? h * 0.5f : in.d1;
   }

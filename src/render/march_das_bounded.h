@@ -25,7 +25,7 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
                            float t0, float t1, float offset, bool first_hit_only, RayCounters* counters) {
   struct Piece {
     Vec3f point;
-    float length;
+    float alpha;
     SegmentClass cls;
   };
   PixelOut out;
@@ -35,9 +35,9 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
   const float T = ctx.isovalue, vox = ctx.voxel_mm;
   const float d1 = ctx.das_d1_mm / vox;
   const float d2 = min_of(ctx.das_d2_mm / vox, DasBoundGrid::kReach);
-  // The index-space displacement per voxel of path, per axis: turns the block bound into
-  // value per voxel of path along this ray.
-  const Vec3f abs_u{std::fabs(ray.direction.x) * vox, std::fabs(ray.direction.y) * vox, std::fabs(ray.direction.z) * vox};
+  // The index-space displacement per voxel of path: turns the block bounds into value per
+  // voxel of path along this ray.
+  const BoundRay bound_ray({ray.direction.x * vox, ray.direction.y * vox, ray.direction.z * vox});
   const auto f = [&](float t) { return field.value(ray.at(t)) - T; };
   const RayInverse inverse(ray);
   float cell_end = -INFINITY;
@@ -69,15 +69,17 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
     auto add_piece = [&](float ta, float tb, float va, float vb, float at) {
       const SegmentClass c = pre ? pre->segment(va, vb) : table.entries[table.index(va)];
       if (!(c.a > 0.0f) || !(tb > ta)) return;
-      pieces[m++] = {ray.at(at), tb - ta, c};
+      // One exp a piece: its opacity and the transmittance behind it.
+      const float pass = std::exp(-c.a * (tb - ta) / vox);
+      pieces[m++] = {ray.at(at), 1.0f - pass, c};
       tau += c.a * (tb - ta);
-      transmittance = std::exp(-tau / vox);
+      transmittance *= pass;
       if (tau >= ctx.termination_depth_mm) opaque = done = true;
     };
     while (m < kChunk && t < t1 && !done) {
       const float run_end = skip_empty(t);
-      const BoundedStepInput in{v, T, bounds.bound_along(ray.at(t), abs_u), transmittance, d1, d2,
-                                ctx.das_tolerance, !first_hit_only};
+      ChangeBound change(bounds, ray.at(t), bound_ray);
+      const BoundedStepInput in{v, T, &change, transmittance, d1, d2, ctx.das_tolerance, !first_hit_only};
       const float step = bounded_das_step(in, *ctx.sigma_range) * vox;
       // Past an empty run the bound of its start no longer speaks for the chord, so the step
       // stops at the run's end unless the bounded step alone reaches further.
@@ -102,8 +104,8 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
     }
     const std::uint64_t c1 = stage_ticks();
     for (int i = 0; i < m; ++i) {
-      const float alpha = 1.0f - std::exp(-pieces[i].cls.a * pieces[i].length / vox);
-      composite_over(&out.color, shade(ctx, pieces[i].cls, shading_gradient(field, ctx, pieces[i].point), view), alpha);
+      composite_over(&out.color, shade(ctx, pieces[i].cls, shading_gradient(field, ctx, pieces[i].point), view),
+                     pieces[i].alpha);
     }
     if (first_hit_only && !std::isinf(out.depth_mm)) {
       const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(field, ctx, ray.at(out.depth_mm)), view);

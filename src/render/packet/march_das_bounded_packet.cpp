@@ -43,6 +43,7 @@ struct BoundedLanes {
   alignas(64) float tau[kMaxLanes], transmittance[kMaxLanes], depth[kMaxLanes];
   alignas(64) float r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
   RayInverse inverse[kMaxLanes];
+  BoundRay bound_ray[kMaxLanes];
 };
 
 // A piece a lane draws in SIMD: its opacity, unshaded colour and shading position (t, mm).
@@ -79,8 +80,9 @@ class BoundedControl {
     }
     const float t = s.t[l];
     const float run_end = skip_empty(l, t);
-    const BoundedStepInput in{s.v[l], ctx_.isovalue, bounds_.bound_along(ray(l).at(t), abs_u(l)), s.transmittance[l],
-                              d1_, d2_, ctx_.das_tolerance, !sc_.first_hit};
+    ChangeBound change(bounds_, ray(l).at(t), s.bound_ray[l]);
+    const BoundedStepInput in{s.v[l], ctx_.isovalue, &change, s.transmittance[l], d1_, d2_, ctx_.das_tolerance,
+                              !sc_.first_hit};
     const float step = bounded_das_step(in, sigma_) * vox_;
     s.tn[l] = min_of(run_end > t + step ? run_end : t + step, s.t1[l]);
   }
@@ -125,10 +127,6 @@ class BoundedControl {
     const BoundedLanes& s = *s_;
     return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
   }
-  Vec3f abs_u(int l) const {
-    const BoundedLanes& s = *s_;
-    return {std::fabs(s.dx[l]) * vox_, std::fabs(s.dy[l]) * vox_, std::fabs(s.dz[l]) * vox_};
-  }
   ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
   Vec3f surface_gradient(int l, float t) const {
     return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};
@@ -156,11 +154,11 @@ class BoundedControl {
     const TfTable& table = *ctx_.table;
     const SegmentClass c = pre_ ? pre_->segment(va, vb) : table.entries[table.index(va)];
     if (!(c.a > 0.0f) || !(tb > ta)) return false;
-    const float length = tb - ta;
-    s.tau[l] += c.a * length;
-    s.transmittance[l] = std::exp(-s.tau[l] / vox_);
+    const float pass = std::exp(-c.a * (tb - ta) / vox_);
+    s.tau[l] += c.a * (tb - ta);
+    s.transmittance[l] *= pass;
     if (s.tau[l] >= ctx_.termination_depth_mm) s.opaque[l] = s.done[l] = 1;
-    *alpha = 1.0f - std::exp(-c.a * length / vox_);
+    *alpha = 1.0f - pass;
     *cls = c;
     return true;
   }
@@ -179,6 +177,7 @@ class BoundedControl {
     s.t1[l] = batch_.t1[i];
     s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
     s.inverse[l] = RayInverse(ray(l));
+    s.bound_ray[l] = BoundRay({s.dx[l] * vox_, s.dy[l] * vox_, s.dz[l] * vox_});
     s.done[l] = s.opaque[l] = 0;
     s.cell_end[l] = -INFINITY;
     s.tau[l] = s.r[l] = s.g[l] = s.b[l] = s.a[l] = 0.0f;
