@@ -175,7 +175,8 @@ struct IsPacketField<VoxelField<T, Filter::trilinear>>
 
 // "Packet core only for what it knows": the fixed, das and das-iso modes on 8- and 16-bit voxels,
 // trilinear, shaded from the gradient table or unshaded, no distance weights, DAS with the
-// nearest step gradient; and MIP on the same voxels; all within 32-bit gather offsets.
+// nearest step gradient or the bounded rule (with or without pre-integration); and MIP on the
+// same voxels; all within 32-bit gather offsets.
 // Anything else (other modes, options added later) stays on the scalar per-ray path.
 template <class Field>
 bool packet_scene_for(const Field& field, const Volume& volume, const RayContext& ctx, const RenderParams& p,
