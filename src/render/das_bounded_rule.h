@@ -156,7 +156,7 @@ struct BoundedStepInput {
   ChangeBound* change;  // I(s) along the ray from the current sample
   float transmittance;  // 1 - the opacity in front of the segment (error weight)
   float d1, d2;         // voxels; d2 already limited to DasBoundGrid::kReach
-  float tolerance;      // largest error of the segment's composited opacity
+  float tolerance;      // largest error of the piece's composited opacity and colour
   bool composite = true;  // false (das-iso): only the crossing guard applies
 };
 
