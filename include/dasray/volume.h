@@ -65,6 +65,31 @@ template <> constexpr ScalarType scalar_type_of<std::uint16_t>() { return Scalar
 template <> constexpr ScalarType scalar_type_of<std::int16_t>() { return ScalarType::int16; }
 template <> constexpr ScalarType scalar_type_of<float>() { return ScalarType::float32; }
 
+// Zeroed bytes that cost nothing to zero: large buffers are fresh anonymous mappings (the
+// kernel's zero pages, faulted in by their first write, under huge-page advice), small ones
+// calloc. std::vector<std::byte> wrote every zero before the reader overwrote it (about
+// 100 ms of a 256^3 volume's first frame). Move-only; Volume copies explicitly.
+class VoxelStorage {
+ public:
+  VoxelStorage() = default;
+  explicit VoxelStorage(std::size_t bytes);  // zeroed; throws memory when allocation fails
+  VoxelStorage(VoxelStorage&& other) noexcept : data_(other.data_), size_(other.size_), mapped_(other.mapped_) {
+    other.data_ = nullptr;
+    other.size_ = 0;
+  }
+  VoxelStorage& operator=(VoxelStorage&& other) noexcept;
+  VoxelStorage(const VoxelStorage&) = delete;
+  VoxelStorage& operator=(const VoxelStorage&) = delete;
+  ~VoxelStorage() { release(); }
+  std::span<std::byte> bytes() const { return {data_, size_}; }
+
+ private:
+  void release() noexcept;
+  std::byte* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool mapped_ = false;  // mmap'ed (munmap) rather than calloc'ed (free)
+};
+
 // Voxel (i, j, k) sits at world (patient LPS) position
 //   origin_mm + direction * ((i, j, k) * spacing_mm),
 // with `direction` orthonormal (identity unless a reader found direction cosines); x runs fastest.
@@ -74,7 +99,7 @@ template <> constexpr ScalarType scalar_type_of<float>() { return ScalarType::fl
 class Volume {
  public:
   Volume() = default;
-  // Allocates zeroed voxels after the memory guard (checked_volume_bytes) accepts the size.
+  // Allocates zeroed voxels (without writing the zeros: VoxelStorage) after the memory guard (checked_volume_bytes) accepts the size.
   // Throws argument on non-positive, NaN or infinite spacing.
   Volume(Dims dims, ScalarType type, Vec3 spacing_mm = {1, 1, 1}, Vec3 origin_mm = {0, 0, 0});
   // A volume over `voxels` (dims x type, x fastest) without copying them; `owner` keeps that
@@ -97,10 +122,8 @@ class Volume {
   const Mat3& direction() const { return direction_; }
   void set_direction(const Mat3& direction) { direction_ = direction; }
 
-  std::span<std::byte> bytes() { return external_ ? external_bytes() : std::span<std::byte>(bytes_); }
-  std::span<const std::byte> bytes() const {
-    return external_ ? external_bytes() : std::span<const std::byte>(bytes_);
-  }
+  std::span<std::byte> bytes() { return external_ ? external_bytes() : bytes_.bytes(); }
+  std::span<const std::byte> bytes() const { return external_ ? external_bytes() : bytes_.bytes(); }
   template <class T> T* data() { return reinterpret_cast<T*>(bytes().data()); }
   template <class T> const T* data() const { return reinterpret_cast<const T*>(bytes().data()); }
 
@@ -125,7 +148,7 @@ class Volume {
   std::span<std::byte> external_bytes() const {
     return {external_, static_cast<std::size_t>(dims_.voxel_count()) * scalar_size(type_)};
   }
-  std::vector<std::byte> bytes_;
+  VoxelStorage bytes_;
   std::byte* external_ = nullptr;  // wrap(): voxels owned by owner_, not by bytes_
   std::shared_ptr<void> owner_;
   double value_min_ = 0, value_max_ = 0;

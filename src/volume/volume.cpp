@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -84,26 +86,46 @@ static void check_spacing(Vec3 spacing_mm) {
   }
 }
 
-namespace {
-// Asks for huge pages under a fresh buffer before its first touch, so the zero fill and the
-// reader's writes fault in 2 MiB at a time instead of 4 KiB (512 times fewer faults; they
-// were most of the time of "allocating" a 512^3 volume). Advice only: failure is harmless.
-void advise_huge_pages(std::vector<std::byte>& buffer, std::size_t bytes) {
-  constexpr std::size_t kPage = 4096, kAtLeast = std::size_t(4) << 20;
-  if (bytes < kAtLeast) return;
-  buffer.reserve(bytes);
-  const auto start = (reinterpret_cast<std::uintptr_t>(buffer.data()) + kPage - 1) & ~(kPage - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(buffer.data()) + bytes) & ~(kPage - 1);
-  if (end > start) ::madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+VoxelStorage::VoxelStorage(std::size_t bytes) : size_(bytes) {
+  // Fresh mappings from 4 MiB up, with huge-page advice before the first touch, so the
+  // reader's writes fault in 2 MiB at a time instead of 4 KiB (512 times fewer faults; they
+  // were most of the time of "allocating" a 512^3 volume). The advice may fail harmlessly.
+  constexpr std::size_t kMapAtLeast = std::size_t(4) << 20;
+  if (bytes >= kMapAtLeast) {
+    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED)
+      throw Error(ErrorKind::memory, "cannot map " + std::to_string(bytes >> 20) + " MiB for voxels");
+    ::madvise(p, bytes, MADV_HUGEPAGE);
+    data_ = static_cast<std::byte*>(p);
+    mapped_ = true;
+    return;
+  }
+  data_ = static_cast<std::byte*>(std::calloc(bytes > 0 ? bytes : 1, 1));
+  if (!data_) throw Error(ErrorKind::memory, "cannot allocate " + std::to_string(bytes) + " bytes for voxels");
 }
-}  // namespace
+
+VoxelStorage& VoxelStorage::operator=(VoxelStorage&& other) noexcept {
+  if (this != &other) {
+    release();
+    data_ = other.data_, size_ = other.size_, mapped_ = other.mapped_;
+    other.data_ = nullptr;
+    other.size_ = 0;
+  }
+  return *this;
+}
+
+void VoxelStorage::release() noexcept {
+  if (!data_) return;
+  if (mapped_) ::munmap(data_, size_);
+  else std::free(data_);
+  data_ = nullptr;
+  size_ = 0;
+}
 
 Volume::Volume(Dims dims, ScalarType type, Vec3 spacing_mm, Vec3 origin_mm)
     : dims_(dims), type_(type), spacing_mm_(spacing_mm), origin_mm_(origin_mm) {
   check_spacing(spacing_mm);
-  const std::size_t bytes = checked_volume_bytes(dims, type);
-  advise_huge_pages(bytes_, bytes);
-  bytes_.resize(bytes);
+  bytes_ = VoxelStorage(checked_volume_bytes(dims, type));
 }
 
 Volume Volume::wrap(Dims dims, ScalarType type, std::span<std::byte> voxels, std::shared_ptr<void> owner,
@@ -137,8 +159,8 @@ Volume::Volume(const Volume& other)
       value_min_(other.value_min_),
       value_max_(other.value_max_) {
   const std::span<const std::byte> source = other.bytes();
-  advise_huge_pages(bytes_, source.size());
-  bytes_.assign(source.begin(), source.end());
+  bytes_ = VoxelStorage(source.size());
+  if (!source.empty()) std::memcpy(bytes_.bytes().data(), source.data(), source.size());
 }
 
 Volume& Volume::operator=(const Volume& other) {
