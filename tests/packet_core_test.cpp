@@ -1,7 +1,7 @@
 // The packet core (src/render/packet/) against the scalar per-ray path, its reference: the
 // same image, bit for bit (tolerance 0), and the same sample counts, on both SIMD widths, on
 // random views that graze the volume's faces, with crop boxes, clip planes, jitter, shading
-// on and off, skipping on and off, both gradient formats (exact int16 x 3, compact codes) and
+// on and off, skipping on and off, every mode the core knows (fixed, mip, iso, das, das-iso), both gradient formats (exact int16 x 3, compact codes) and
 // 16-bit volumes of both signs. Modes the core does not
 // know must fall back to the scalar path.
 #include <gtest/gtest.h>
@@ -69,7 +69,13 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
   p.shading.enabled = u(rng) < 0.8;
   p.exact_gradients = u(rng) < 0.35;  // both gradient formats, each with its own scalar reference
   const double m = u(rng);
-  p.mode = m < 0.15 ? RenderMode::mip : (m < 0.45 ? RenderMode::das : (m < 0.6 ? RenderMode::das_iso : RenderMode::fixed));
+  p.mode = m < 0.12 ? RenderMode::mip
+           : m < 0.37 ? RenderMode::das
+           : m < 0.5  ? RenderMode::das_iso
+           : m < 0.68 ? RenderMode::iso
+                      : RenderMode::fixed;
+  // iso: the TF's first opaque value, or a value drawn from the volume's range.
+  if (p.mode == RenderMode::iso && u(rng) < 0.5) p.isovalue = v.value_min() + u(rng) * (v.value_max() - v.value_min());
   p.threads = 2;
   const Dims d = v.dims();
   if (u(rng) < 0.4) {
@@ -139,7 +145,7 @@ TEST(PacketCore, PhantomMatchesScalarAndIsThreadCountIndependent) {
   if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
   const Volume v = make_shepp_logan(80);
   const TransferFunction tf = make_preset("ct-bone", v);
-  for (RenderMode mode : {RenderMode::fixed, RenderMode::das, RenderMode::das_iso, RenderMode::mip}) {
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::iso, RenderMode::das, RenderMode::das_iso, RenderMode::mip}) {
     RenderParams p;
     p.mode = mode;
     p.width = p.height = 96;
@@ -179,7 +185,12 @@ TEST(PacketCore, FallsBackToScalarForWhatItDoesNotKnow) {
             }),
             0);
   EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::mip; }), 0);
-  EXPECT_EQ(lane_steps([](RenderParams* q) { q->mode = RenderMode::iso; }), 0);
+  EXPECT_GT(lane_steps([](RenderParams* q) { q->mode = RenderMode::iso; }), 0);
+  EXPECT_EQ(lane_steps([](RenderParams* q) {
+              q->mode = RenderMode::iso;
+              q->shade_from_table = false;
+            }),
+            0);
   EXPECT_EQ(lane_steps([](RenderParams* q) { q->filter = Filter::nearest; }), 0);
   EXPECT_EQ(lane_steps([](RenderParams* q) { q->shade_from_table = false; }), 0);
   EXPECT_EQ(lane_steps([](RenderParams* q) { q->distance.fn = DistanceFunction::f1; }), 0);

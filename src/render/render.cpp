@@ -172,7 +172,7 @@ struct IsPacketField<VoxelField<T, Filter::trilinear>>
     : std::bool_constant<std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
                          std::is_same_v<T, std::uint8_t>> {};
 
-// "Packet core only for what it knows": the fixed, das and das-iso modes on 8- and 16-bit voxels,
+// "Packet core only for what it knows": the fixed, iso, das and das-iso modes on 8- and 16-bit voxels,
 // trilinear, shaded from the gradient table or unshaded, no distance weights, DAS with the
 // nearest step gradient; and MIP on the same voxels; all within 32-bit gather offsets.
 // Anything else (other modes, options added later) stays on the scalar per-ray path.
@@ -195,7 +195,7 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     if (das && (p.das.step_gradient != Filter::nearest || gradients == nullptr || gradients->empty() ||
                 std::isnan(ctx.isovalue)))
       return false;
-    if (!mip && !das && p.mode != RenderMode::fixed) return false;
+    if (!mip && !das && p.mode != RenderMode::fixed && p.mode != RenderMode::iso) return false;
     const bool shaded = !mip && ctx.shading.enabled;
     const GradientTable* table = das ? gradients : (shaded ? ctx.shading_table : nullptr);
     const bool compact = table && table->format() == GradientFormat::compact;
@@ -258,6 +258,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           }
     packet::BatchOut out;
     if (is_das(p.mode)) packet::march_das(scene, batch, &out);
+    else if (p.mode == RenderMode::iso) packet::march_iso(scene, batch, &out);
     else packet::march(scene, batch, &out);
     for (int i = 0; i < batch.count; ++i) {
       float* dst = &result.image.pixels[std::size_t(batch.pixel[i]) * 4];

@@ -73,12 +73,7 @@ class Control {
   void load(int l, int i) {
     LaneState& s = *s_;
     s.ray[l] = i;
-    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
-    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
-    s.t0[l] = batch_.t0[i], s.t1[l] = batch_.t1[i], s.off[l] = batch_.offset[i];
-    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
-    const RayInverse inverse(IndexRay{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}});
-    s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
+    take_ray(batch_, i, l, &s);
     const float n = std::ceil((s.t1[l] - s.t0[l]) / ctx_.step_mm);
     s.n[l] = n > 0 ? static_cast<int>(n) : 0;
     s.k[l] = 0;

@@ -6,13 +6,14 @@
 // on the lane a ray ran in, the thread or the tile order.
 //
 // It knows the fixed-step composite mode (uint8/int16/uint16 voxels, trilinear, shading from the
-// gradient table or none, no distance weights), MIP and DAS / das-iso (the same voxels, the
+// gradient table or none, no distance weights), MIP, first-hit iso and DAS / das-iso (the same voxels, the
 // nearest step gradient); render() keeps every other case on the scalar per-ray path, the
 // tested reference.
 #include <cstdint>
 
 #include "dasray/gradient_table.h"
 #include "dasray/sampling.h"
+#include "../empty_space.h"
 #include "../ray_context.h"
 
 namespace dasray::packet {
@@ -36,6 +37,18 @@ struct BatchOut {
   std::int64_t samples = 0, terminated_early = 0, bisection_iterations = 0;
   std::int64_t lane_steps = 0, busy_lane_steps = 0;  // lane utilisation = busy / lane_steps
 };
+
+// Copies ray i of `batch` into lane l of a lane-state struct with the batch's field names
+// (ox..vz, t0, t1, off) and the per-lane RayInverse (ix, iy, iz) of the cell walk.
+template <class Lanes>
+void take_ray(const RayBatch& batch, int i, int l, Lanes* s) {
+  s->ox[l] = batch.ox[i], s->oy[l] = batch.oy[i], s->oz[l] = batch.oz[i];
+  s->dx[l] = batch.dx[i], s->dy[l] = batch.dy[i], s->dz[l] = batch.dz[i];
+  s->t0[l] = batch.t0[i], s->t1[l] = batch.t1[i], s->off[l] = batch.offset[i];
+  s->vx[l] = batch.vx[i], s->vy[l] = batch.vy[i], s->vz[l] = batch.vz[i];
+  const RayInverse inverse(IndexRay{{s->ox[l], s->oy[l], s->oz[l]}, {s->dx[l], s->dy[l], s->dz[l]}});
+  s->ix[l] = inverse.inv.x, s->iy[l] = inverse.inv.y, s->iz[l] = inverse.inv.z;
+}
 
 // Everything a fixed-step march reads that is the same for every ray of a render.
 struct FixedScene {
@@ -71,6 +84,10 @@ bool force_target(const char* name);
 // distance weights): each lane predicts its own steps (eq. 8-9), the lanes that meet a
 // crossing refine it (Algorithm 1) in scalar code, the others composite in SIMD.
 void march_das(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
+
+// march_iso for every ray of `batch`: lattice steps and the macrocell walk in lanes, the
+// refinement and shading of each ray's hit per lane; colour and depth to `out`.
+void march_iso(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
 
 // Marches every ray of `batch` at a fixed step and writes its premultiplied colour to `out`.
 void march(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
