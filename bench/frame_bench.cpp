@@ -55,12 +55,12 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Args: mode (0 fixed, 1 mip, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
+// Args: mode (0 fixed, 1 mip, 2 iso, 3 das, 4 das-iso), step x 100, empty-space skipping, threads, size,
 // SIMD (0: scalar; 1: the AVX2 trilinear run kernel, the per-ray path before the packet core;
 // 2: the packet core on the best target, AVX-512 where present; 3: the packet core on AVX2),
 // shading from the gradient table (0: central differences per sample; 1: the exact int16 x 3
-// table; 2: the compact 3-byte table, render()'s default). The packet core runs only what it knows (the fixed mode);
-// other modes take the per-ray path whatever this says.
+// table; 2: the compact 3-byte table, render()'s default). The packet core runs only what it knows
+// (fixed, mip, iso, das, das-iso); other cases take the per-ray path whatever this says.
 void BM_Frame(benchmark::State& state) {
   const Scene& s = scene();
   const TransferFunction tf = make_preset("ct-bone", s.volume);
@@ -126,6 +126,8 @@ BENCHMARK(BM_Frame)
     ->Args({4, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({4, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
     ->Args({4, 50, 1, 2, 512, 1, 1})   // ... the per-ray path
+    ->Args({2, 50, 1, 2, 512, 2, 2})   // iso (first hit, fixed 0.5 lattice), packet core, compact
+    ->Args({2, 50, 1, 2, 512, 1, 2})   // ... the per-ray path
     ->Args({1, 50, 0, 2, 512, 2, 1})   // mip, packet core
     ->Args({1, 50, 0, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({4, 50, 0, 2, 512, 1, 0})   // das-iso before issue 7

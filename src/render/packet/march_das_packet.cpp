@@ -11,6 +11,7 @@
 // corrected opacity (std::exp, as march_das), and the rare steps that bracket a crossing
 // (Algorithm 1 and the two pieces it splits the step into).
 #include <cmath>
+#include <optional>
 
 #include "packet_batch.h"
 #include "../empty_space.h"
@@ -34,6 +35,7 @@ namespace HWY_NAMESPACE {
 
 struct DasLanes {
   alignas(64) int ray[kMaxLanes], done[kMaxLanes], opaque[kMaxLanes];
+  alignas(64) int parked[kMaxLanes];  // no ray and none left in the tile: never settled again
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
   alignas(64) float t1[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
@@ -45,8 +47,9 @@ struct DasLanes {
 template <class T>
 class DasControl {
  public:
-  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s)
-      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s) {}
+  // `next` is the tile's next ray, shared by the packets that march the tile together.
+  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next)
+      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next) {}
 
   IndexRay ray(int l) const {
     const DasLanes& s = *s_;
@@ -60,8 +63,8 @@ class DasControl {
     DasLanes& s = *s_;
     for (;;) {
       if (s.ray[l] < 0) {
-        if (next_ >= batch_.count) return idle(l);
-        load(l, next_++);
+        if (*next_ >= batch_.count) return idle(l);
+        load(l, (*next_)++);
         continue;
       }
       if (s.done[l] || !(s.t[l] < s.t1[l])) {
@@ -149,6 +152,7 @@ class DasControl {
     DasLanes& s = *s_;
     s.ray[l] = -1;
     s.done[l] = 0;
+    s.parked[l] = -1;
     s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
     s.t[l] = s.t1[l] = s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
     s.jump[l] = -INFINITY;
@@ -160,7 +164,7 @@ class DasControl {
   const RayBatch& batch_;
   BatchOut* out_;
   DasLanes* s_;
-  int next_ = 0;
+  int* next_;
 };
 
 // das_step() (eq. 8-9) for a vector, its rules applied from the weakest to the strongest.
@@ -175,44 +179,44 @@ HWY_INLINE VF das_step_lanes(VF T, VF v, VF derivative, VF d1, VF d2) {
   return hn::IfThenElse(hn::Or(hn::IsNaN(T), hn::Or(hn::IsNaN(v), hn::IsNaN(derivative))), d1, r);
 }
 
-template <bool Signed, class T>
-void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
-  const DF df;
-  const DI di;
-  const int W = static_cast<int>(hn::Lanes(df));
-  const RayContext& ctx = *sc.ctx;
-  const TfTable& table = *ctx.table;
-  DasLanes s;
-  DasControl<T> control(sc, batch, out, &s);
-  for (int l = 0; l < W; ++l) {
-    s.ray[l] = -1;
-    s.done[l] = 0;
-    s.t[l] = s.t1[l] = 0.0f;
+// One step of every busy lane of a packet (after its scalar control); false once the packet
+// has no ray left.
+template <class T>
+class DasStepper {
+ public:
+  DasStepper(const FixedScene& sc, BatchOut* out) : sc_(sc), ctx_(*sc.ctx), out_(out), grid_(sc), shader_(ctx_) {
+    const DF df;
+    entries_ = reinterpret_cast<const float*>(ctx_.table->entries.data());
+    iso_ = hn::Set(df, ctx_.isovalue);
+    voxel_ = hn::Set(df, ctx_.voxel_mm);
+    d1_ = hn::Set(df, ctx_.das_d1_mm / ctx_.voxel_mm);
+    d2_ = hn::Set(df, ctx_.das_d2_mm / ctx_.voxel_mm);
+    material_ = hn::Set(df, ctx_.das_material_mm);
+    term_ = hn::Set(df, ctx_.termination_depth_mm);
   }
-  for (int i = 0; i < batch.count; ++i) {
-    out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
-    out->depth_mm[i] = INFINITY;
-  }
-  const Grid grid(sc);
-  const Shader shader(ctx);
-  const float* entries = reinterpret_cast<const float*>(table.entries.data());
-  const VF zero = hn::Zero(df), iso = hn::Set(df, ctx.isovalue), voxel = hn::Set(df, ctx.voxel_mm);
-  const VF d1 = hn::Set(df, ctx.das_d1_mm / ctx.voxel_mm), d2 = hn::Set(df, ctx.das_d2_mm / ctx.voxel_mm);
-  const VF material = hn::Set(df, ctx.das_material_mm), term = hn::Set(df, ctx.termination_depth_mm);
-  const bool skip = static_cast<bool>(ctx.skipper);
-  alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes], alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
-  alignas(64) std::int32_t cross_l[kMaxLanes], draw_l[kMaxLanes];
 
-  for (;;) {
+  HWY_INLINE bool step(DasLanes& s, DasControl<T>& control) const {
+    const DF df;
+    const DI di;
+    const int W = static_cast<int>(hn::Lanes(df));
+    const TfTable& table = *ctx_.table;
+    const VF zero = hn::Zero(df), iso = iso_, voxel = voxel_;
     // Scalar control for the lanes that finish, start, or stand at a macrocell's exit.
-    for (int l = 0; l < W; ++l)
-      if (s.ray[l] < 0 || s.done[l] || !(s.t[l] < s.t1[l]) || (skip && s.t[l] >= s.cell_end[l])) control.settle(l);
+    {
+      const VF t = hn::Load(df, s.t);
+      MF need = hn::Or(hn::RebindMask(df, hn::Lt(hn::Load(di, s.ray), hn::Zero(di))),
+                       hn::Or(hn::RebindMask(df, hn::Ne(hn::Load(di, s.done), hn::Zero(di))),
+                              hn::Not(hn::Lt(t, hn::Load(df, s.t1)))));
+      if (ctx_.skipper) need = hn::Or(need, hn::Ge(t, hn::Load(df, s.cell_end)));
+      need = hn::AndNot(hn::RebindMask(df, hn::Ne(hn::Load(di, s.parked), hn::Zero(di))), need);
+      if (!hn::AllFalse(df, need)) for_each_lane(df, need, [&](int l) { control.settle(l); });
+    }
     const MF busy = hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di))));
-    if (hn::AllFalse(df, busy)) break;
+    if (hn::AllFalse(df, busy)) return false;
     const std::size_t busy_count = hn::CountTrue(df, busy);
-    out->samples += static_cast<std::int64_t>(busy_count);
-    out->lane_steps += W;
-    out->busy_lane_steps += static_cast<std::int64_t>(busy_count);
+    out_->samples += static_cast<std::int64_t>(busy_count);
+    out_->lane_steps += W;
+    out_->busy_lane_steps += static_cast<std::int64_t>(busy_count);
 
     const VF t = hn::Load(df, s.t), v = hn::Load(df, s.v);
     const VF ox = hn::Load(df, s.ox), oy = hn::Load(df, s.oy), oz = hn::Load(df, s.oz);
@@ -222,53 +226,53 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     const VF derivative = hn::Add(hn::Add(hn::Mul(hn::Load(df, s.gx), hn::Mul(dx, voxel)),
                                           hn::Mul(hn::Load(df, s.gy), hn::Mul(dy, voxel))),
                                   hn::Mul(hn::Load(df, s.gz), hn::Mul(dz, voxel)));
-    VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1, d2), voxel);
+    VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1_, d2_), voxel);
     const VI entry = table_index(table, v);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    const VF sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
-    step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material), step);
+    const VF sigma = hn::GatherIndex(df, entries_, hn::Add(entry4, hn::Set(di, 3)));
+    step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material_), step);
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
     // The next sample: its value and the gradient of the step after, fetched together.
     const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
     const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
-    const VF vn = grid.value<T>(grid.locate(pnx, pny, pnz));
-    const Gradient gn = grid.nearest_gradient(pnx, pny, pnz);
+    const VF vn = grid_.template value<T>(grid_.locate(pnx, pny, pnz));
+    const Gradient gn = grid_.nearest_gradient(pnx, pny, pnz);
     const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
 
-    if (!sc.first_hit) {
+    if (!sc_.first_hit) {
       // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.
       const MF plain = hn::AndNot(crossing, busy);
       const VF len = hn::Sub(tn, t);
       const VF tau_old = hn::Load(df, s.tau);
       const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
       hn::Store(hn::IfThenElse(plain, tau, tau_old), df, s.tau);
-      const MF opaque = hn::And(plain, hn::Ge(tau, term));
+      const MF opaque = hn::And(plain, hn::Ge(tau, term_));
       const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
       hn::Store(hn::Or(hn::Load(di, s.done), opaque_i), di, s.done);
       hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
       const MF draw = hn::And(plain, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
       if (!hn::AllFalse(df, draw)) {
+        alignas(64) float alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
         hn::Store(sigma, df, sigma_l);
         hn::Store(len, df, len_l);
-        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, draw)), di, draw_l);
-        for (int l = 0; l < W; ++l) alpha_l[l] = draw_l[l] ? control.piece_alpha(sigma_l[l], len_l[l]) : 0.0f;
+        hn::Store(zero, df, alpha_l);
+        for_each_lane(df, draw, [&](int l) { alpha_l[l] = control.piece_alpha(sigma_l[l], len_l[l]); });
         VF cr, cg, cb;
-        entry_color(entries, entry4, &cr, &cg, &cb);
-        if (sc.shaded) {
+        entry_color(entries_, entry4, &cr, &cg, &cb);
+        if (sc_.shaded) {
           const VF px = hn::Add(ox, hn::Mul(dx, t)), py = hn::Add(oy, hn::Mul(dy, t)), pz = hn::Add(oz, hn::Mul(dz, t));
-          shader.shade(grid.gradient(grid.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),
-                       hn::Load(df, s.vz), &cr, &cg, &cb);
+          shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),
+                        hn::Load(df, s.vz), &cr, &cg, &cb);
         }
         composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
       }
     }
     if (!hn::AllFalse(df, crossing)) {
+      alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes];
       hn::Store(tn, df, tn_l);
       hn::Store(vn, df, vn_l);
-      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, crossing)), di, cross_l);
-      for (int l = 0; l < W; ++l)
-        if (cross_l[l]) control.cross(l, tn_l[l], vn_l[l]);
+      for_each_lane(df, crossing, [&](int l) { control.cross(l, tn_l[l], vn_l[l]); });
     }
     // Advance every busy lane (a finished das-iso lane is not read again).
     hn::Store(hn::IfThenElse(busy, tn, t), df, s.t);
@@ -276,13 +280,60 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(busy, gn.x, hn::Load(df, s.gx)), df, s.gx);
     hn::Store(hn::IfThenElse(busy, gn.y, hn::Load(df, s.gy)), df, s.gy);
     hn::Store(hn::IfThenElse(busy, gn.z, hn::Load(df, s.gz)), df, s.gz);
+    return true;
   }
+
+ private:
+  const FixedScene& sc_;
+  const RayContext& ctx_;
+  BatchOut* out_;
+  const Grid grid_;
+  const Shader shader_;
+  const float* entries_;
+  VF iso_, voxel_, d1_, d2_, material_, term_;
+};
+
+// Two packets march a tile together, stepped in turn: one packet's step chain waits on the
+// gathers of its next sample (value and gradient, usually cache misses), and the other's step
+// fills that wait (native Cranium, DAS: +14 % samples per core; a third packet added nothing
+// and cost lane use, docs/PERFORMANCE.md). Rays go to whichever lane frees first; each ray's
+// result is its own, so the image does not depend on that.
+#ifndef DASRAY_DAS_PACKETS
+#define DASRAY_DAS_PACKETS 2
+#endif
+constexpr int kDasPackets = DASRAY_DAS_PACKETS;
+
+template <class T>
+void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
+  const int W = static_cast<int>(hn::Lanes(DF()));
+  DasLanes lanes[kDasPackets];
+  int next = 0;
+  std::optional<DasControl<T>> control[kDasPackets];
+  for (int q = 0; q < kDasPackets; ++q) {
+    control[q].emplace(sc, batch, out, &lanes[q], &next);
+    for (int l = 0; l < W; ++l) {
+      lanes[q].ray[l] = -1;
+      lanes[q].done[l] = lanes[q].parked[l] = 0;
+      lanes[q].t[l] = lanes[q].t1[l] = 0.0f;
+    }
+  }
+  for (int i = 0; i < batch.count; ++i) {
+    out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
+    out->depth_mm[i] = INFINITY;
+  }
+  const DasStepper<T> stepper(sc, out);
+  int busy = kDasPackets;
+  bool running[kDasPackets];
+  for (bool& r : running) r = true;
+  while (busy > 0)
+    for (int q = 0; q < kDasPackets; ++q)
+      if (running[q] && !(running[q] = stepper.step(lanes[q], *control[q]))) --busy;
 }
 
 void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
-  if (scene.voxel_bytes == 1) MarchDasT<false, std::uint8_t>(scene, batch, out);
-  else if (scene.is_signed) MarchDasT<true, std::int16_t>(scene, batch, out);
-  else MarchDasT<false, std::uint16_t>(scene, batch, out);
+  if (scene.voxel_bytes == 1) MarchDasT<std::uint8_t>(scene, batch, out);
+  else if (scene.is_signed) MarchDasT<std::int16_t>(scene, batch, out);
+  else MarchDasT<std::uint16_t>(scene, batch, out);
 }
 
 }  // namespace HWY_NAMESPACE

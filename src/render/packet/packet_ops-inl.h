@@ -10,6 +10,7 @@
 #endif
 
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include <hwy/highway.h>
@@ -30,6 +31,17 @@ using VI = hn::Vec<DI>;
 using MF = hn::Mask<DF>;
 
 constexpr int kMaxLanes = 16;
+
+// Calls fn(l) for every lane l set in `mask`, lowest first: the per-lane scalar control
+// touches only the lanes that need it instead of testing all W each step.
+template <class D, class Fn>
+HWY_INLINE void for_each_lane(D d, hn::Mask<D> mask, Fn&& fn) {
+  alignas(8) std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, mask, bytes);
+  std::uint64_t bits;
+  std::memcpy(&bits, bytes, sizeof bits);
+  for (; bits != 0; bits &= bits - 1) fn(__builtin_ctzll(bits));
+}
 
 HWY_INLINE VF lerp(VF a, VF b, VF t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); }
 
