@@ -12,6 +12,7 @@
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.
 #include <cmath>
+#include <optional>
 #include <cstring>
 
 #include "packet_batch.h"
@@ -47,8 +48,9 @@ struct LaneState {
 
 class Control {
  public:
-  Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s)
-      : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip) {}
+  // `next` is the tile's next ray, shared by the packets that march the tile together.
+  Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s, int* next)
+      : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip), next_(next) {}
 
   // Brings lane l to a ray it must march (k < n, not opaque), finishing its ray and taking
   // the tile's next ones as needed; leaves it idle for good when the tile has no ray left.
@@ -57,8 +59,8 @@ class Control {
     LaneState& s = *s_;
     for (;;) {
       if (s.ray[l] < 0) {
-        if (next_ >= batch_.count) return idle(l);
-        load(l, next_++);
+        if (*next_ >= batch_.count) return idle(l);
+        load(l, (*next_)++);
         continue;
       }
       if (s.opaque[l] || s.k[l] >= s.n[l]) {
@@ -112,7 +114,7 @@ class Control {
   BatchOut* out_;
   LaneState* s_;
   bool mip_;
-  int next_ = 0;
+  int* next_;
 };
 
 // Brings every lane to a sample it must take: finishing and refilling in scalar code for the
@@ -153,6 +155,12 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
   }
 }
 
+#ifndef DASRAY_FIXED_PACKETS
+#define DASRAY_FIXED_PACKETS 2
+#endif
+// Packets that march a tile together, stepped in turn (as in march_das_packet.cpp).
+constexpr int kFixedPackets = DASRAY_FIXED_PACKETS;
+
 template <class T, bool Mip>
 void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const DF df;
@@ -160,15 +168,14 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   const TfTable& table = *ctx.table;
-  LaneState s{};  // every lane idle and zeroed until refill loads a ray
-  Control control(sc, batch, out, &s);
-  for (int l = 0; l < W; ++l) {
-    s.ray[l] = -1;
-    s.k[l] = 0;
-    s.cell_end[l] = 0;
-    s.opaque[l] = 0;
-    s.idle[l] = 0;
-    s.n[l] = 0;
+  LaneState lanes[kFixedPackets];  // every lane idle and zeroed until refill loads a ray
+  int next = 0;
+  std::optional<Control> controls[kFixedPackets];
+  for (int q = 0; q < kFixedPackets; ++q) {
+    controls[q].emplace(sc, batch, out, &lanes[q], &next);
+    LaneState& s = lanes[q];
+    s = LaneState{};
+    for (int l = 0; l < W; ++l) s.ray[l] = -1;
   }
   for (int i = 0; i < batch.count; ++i) {
     out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
@@ -183,11 +190,12 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const VF term = hn::Set(df, ctx.termination_depth_mm);
   const bool shaded = sc.shaded;
 
-  for (;;) {
+  // One step of every busy lane of a packet; false once the packet has no ray left.
+  const auto step = [&](LaneState& s, Control& control) HWY_ATTR -> bool {
     settle_lanes(control, walk, s, W, dt);
     const VI kk = hn::Load(di, s.k);
     const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
-    if (hn::AllFalse(di, busy_i)) break;  // every lane idle: the tile is done
+    if (hn::AllFalse(di, busy_i)) return false;  // every lane idle: the packet is done
     const MF busy = hn::RebindMask(df, busy_i);
     const std::size_t busy_count = hn::CountTrue(df, busy);
     out->samples += static_cast<std::int64_t>(busy_count);
@@ -208,7 +216,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
       const VF v_max = hn::Load(df, s.tau);
       hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
       hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
-      continue;
+      return true;
     }
 
     // Classification and optical depth.
@@ -246,7 +254,14 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
     hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
     hn::Store(hn::IfThenElse(hn::RebindMask(di, opaque), hn::Set(di, -1), hn::Load(di, s.cell_end)), di, s.cell_end);
-  }
+    return true;
+  };
+  int busy = kFixedPackets;
+  bool running[kFixedPackets];
+  for (bool& r : running) r = true;
+  while (busy > 0)
+    for (int q = 0; q < kFixedPackets; ++q)
+      if (running[q] && !(running[q] = step(lanes[q], *controls[q]))) --busy;
 }
 
 template <bool Mip>
