@@ -117,6 +117,15 @@ class Control {
   int* next_;
 };
 
+#ifndef DASRAY_WALKS_PER_STEP
+#define DASRAY_WALKS_PER_STEP 1
+#endif
+// Cell-walk passes per step: a lane still in empty cells after them takes no sample this
+// step and walks on in the next, while the other lanes sample, instead of every lane waiting
+// for the longest chain of empty cells (native Cranium, fixed 0.5 + skipping: +15 % samples
+// per core with 1 pass, +11 % with 2; lane use falls to 81 %, since a walking lane counts idle).
+constexpr int kWalksPerStep = DASRAY_WALKS_PER_STEP;
+
 // Brings every lane to a sample it must take: finishing and refilling in scalar code for the
 // lanes whose ray ended, and for the others march_fixed's cell walk in lanes -- a lane in an
 // empty cell jumps to the first lattice sample past it and looks again, a lane in an occupied
@@ -124,7 +133,7 @@ class Control {
 HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& s, int W, VF dt) {
   const DF df;
   const DI di;
-  for (;;) {
+  for (int walks = 0; walks < kWalksPerStep;) {
     const VI k = hn::Load(di, s.k), cell_end = hn::Load(di, s.cell_end), n = hn::Load(di, s.n);
     const auto need = hn::AndNot(hn::Ne(hn::Load(di, s.idle), hn::Zero(di)), hn::Not(hn::Lt(k, cell_end)));
     if (hn::AllFalse(di, need)) return;
@@ -147,6 +156,7 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
     const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
     const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
     const LaneCell cell = walk.visit(o, d, inv, t);
+    ++walks;
     const VI exit_k = lane_first_sample(cell.t_exit, t0, hn::GetLane(dt), off, n);
     const VI next = hn::IfThenElse(hn::Gt(exit_k, k), exit_k, hn::Add(k, hn::Set(di, 1)));
     const auto empty = hn::RebindMask(di, cell.empty);
@@ -195,7 +205,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     settle_lanes(control, walk, s, W, dt);
     const VI kk = hn::Load(di, s.k);
     const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
-    if (hn::AllFalse(di, busy_i)) return false;  // every lane idle: the packet is done
+    if (hn::AllFalse(di, busy_i))  // every lane idle (the packet is done), or still walking
+      return !hn::AllFalse(di, hn::Eq(hn::Load(di, s.idle), hn::Zero(di)));
     const MF busy = hn::RebindMask(df, busy_i);
     const std::size_t busy_count = hn::CountTrue(df, busy);
     out->samples += static_cast<std::int64_t>(busy_count);
