@@ -4,12 +4,13 @@
 // the other W - 1 lanes instead of stalling alone. Written in march_das's operation order
 // and compiled with contraction off, so it gives march_das's image bit for bit.
 //
-// Per step, in SIMD: eq. 8's derivative, eq. 9's clamp, the material cap, the next position,
-// its value (four pair gathers) and nearest gradient (two gathers), and the piece up to it
-// (classification, optical depth, Blinn-Phong from the gradient table, "over"). Per lane in
-// scalar code: entering, the macrocell walk, finishing and taking the next ray, the length-
-// corrected opacity (std::exp, as march_das), and the rare steps that bracket a crossing
-// (Algorithm 1 and the two pieces it splits the step into).
+// Per step, in SIMD: the macrocell walk (cell_walk-inl.h), eq. 8's derivative, eq. 9's clamp,
+// the material cap, the next position, its value (four pair gathers) and nearest gradient,
+// and the piece up to it (classification, optical depth, Blinn-Phong from the gradient
+// table, "over"). Per lane in scalar code, only for the lanes a mask names: entering,
+// finishing and taking the next ray, the length-corrected opacity (std::exp, as march_das),
+// and the rare steps that bracket a crossing (Algorithm 1 and the two pieces it splits the
+// step into).
 #include <cmath>
 #include <optional>
 
@@ -28,6 +29,7 @@
 #include <hwy/highway.h>
 
 #include "render/packet/packet_ops-inl.h"
+#include "render/packet/cell_walk-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
@@ -41,7 +43,7 @@ struct DasLanes {
   alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
   alignas(64) float cell_end[kMaxLanes], jump[kMaxLanes];  // jump: a step floor to an empty cell's exit
   alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes], depth[kMaxLanes];
-  RayInverse inverse[kMaxLanes];
+  alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
 template <class T>
@@ -57,8 +59,8 @@ class DasControl {
   }
   float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
 
-  // Brings lane l to a step it must take (finishing rays and taking the tile's next ones),
-  // and walks its macrocells as march_das does before each step.
+  // Brings lane l to a step it must take (finishing rays and taking the tile's next ones);
+  // march_das's macrocell walk before the step is the caller's, in lanes.
   void settle(int l) {
     DasLanes& s = *s_;
     for (;;) {
@@ -70,12 +72,6 @@ class DasControl {
       if (s.done[l] || !(s.t[l] < s.t1[l])) {
         finish(l);
         continue;
-      }
-      s.jump[l] = -INFINITY;
-      if (ctx_.skipper && s.t[l] >= s.cell_end[l]) {
-        const CellVisit cell = visit_cell(ctx_.skipper, ray(l), s.inverse[l], s.t[l]);
-        if (cell.empty) s.jump[l] = cell.t_exit - s.t[l];
-        else s.cell_end[l] = cell.t_exit;
       }
       return;
     }
@@ -128,7 +124,8 @@ class DasControl {
     s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
     s.t1[l] = batch_.t1[i];
     s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
-    s.inverse[l] = RayInverse(ray(l));
+    const RayInverse inverse(ray(l));
+    s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
     s.t[l] = min_of(batch_.t0[i] + batch_.offset[i] * ctx_.das_d1_mm, s.t1[l]);
     s.v[l] = value(l, s.t[l]);
     const Vec3f g = sc_.gradient_table->nearest(ray(l).at(s.t[l]));
@@ -155,6 +152,7 @@ class DasControl {
     s.parked[l] = -1;
     s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
     s.t[l] = s.t1[l] = s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
+    s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
     s.jump[l] = -INFINITY;
   }
 
@@ -184,7 +182,8 @@ HWY_INLINE VF das_step_lanes(VF T, VF v, VF derivative, VF d1, VF d2) {
 template <class T>
 class DasStepper {
  public:
-  DasStepper(const FixedScene& sc, BatchOut* out) : sc_(sc), ctx_(*sc.ctx), out_(out), grid_(sc), shader_(ctx_) {
+  DasStepper(const FixedScene& sc, BatchOut* out)
+      : sc_(sc), ctx_(*sc.ctx), out_(out), walk_(ctx_.skipper), grid_(sc), shader_(ctx_) {
     const DF df;
     entries_ = reinterpret_cast<const float*>(ctx_.table->entries.data());
     iso_ = hn::Set(df, ctx_.isovalue);
@@ -201,15 +200,17 @@ class DasStepper {
     const int W = static_cast<int>(hn::Lanes(df));
     const TfTable& table = *ctx_.table;
     const VF zero = hn::Zero(df), iso = iso_, voxel = voxel_;
-    // Scalar control for the lanes that finish, start, or stand at a macrocell's exit.
+    // Scalar control for the lanes that finish or start, then march_das's macrocell walk in
+    // lanes for those at a macrocell's exit (a new ray's first cell included): an empty cell
+    // sets the step floor `jump` to its exit, an occupied one becomes the lane's cell.
     {
+      const MF unparked = hn::RebindMask(df, hn::Eq(hn::Load(di, s.parked), hn::Zero(di)));
       const VF t = hn::Load(df, s.t);
-      MF need = hn::Or(hn::RebindMask(df, hn::Lt(hn::Load(di, s.ray), hn::Zero(di))),
-                       hn::Or(hn::RebindMask(df, hn::Ne(hn::Load(di, s.done), hn::Zero(di))),
-                              hn::Not(hn::Lt(t, hn::Load(df, s.t1)))));
-      if (ctx_.skipper) need = hn::Or(need, hn::Ge(t, hn::Load(df, s.cell_end)));
-      need = hn::AndNot(hn::RebindMask(df, hn::Ne(hn::Load(di, s.parked), hn::Zero(di))), need);
-      if (!hn::AllFalse(df, need)) for_each_lane(df, need, [&](int l) { control.settle(l); });
+      const MF ended = hn::And(unparked, hn::Or(hn::RebindMask(df, hn::Lt(hn::Load(di, s.ray), hn::Zero(di))),
+                                                hn::Or(hn::RebindMask(df, hn::Ne(hn::Load(di, s.done), hn::Zero(di))),
+                                                       hn::Not(hn::Lt(t, hn::Load(df, s.t1))))));
+      if (!hn::AllFalse(df, ended)) for_each_lane(df, ended, [&](int l) { control.settle(l); });
+      if (ctx_.skipper) walk_cells(s, hn::Or(ended, hn::Ge(t, hn::Load(df, s.cell_end))));
     }
     const MF busy = hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di))));
     if (hn::AllFalse(df, busy)) return false;
@@ -284,9 +285,31 @@ class DasStepper {
   }
 
  private:
+  // The lanes of `at` that have a ray: a fresh step floor, and a cell visit where t has
+  // reached the cell's exit.
+  HWY_INLINE void walk_cells(DasLanes& s, MF at) const {
+    const DF df;
+    const DI di;
+    const MF live = hn::And(at, hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di)))));
+    if (hn::AllFalse(df, live)) return;
+    const VF t = hn::Load(df, s.t), cell_end = hn::Load(df, s.cell_end);
+    VF jump = hn::IfThenElse(live, hn::Set(df, -INFINITY), hn::Load(df, s.jump));
+    const MF visit = hn::And(live, hn::Ge(t, cell_end));
+    if (!hn::AllFalse(df, visit)) {
+      const VF o[3] = {hn::Load(df, s.ox), hn::Load(df, s.oy), hn::Load(df, s.oz)};
+      const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
+      const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
+      const LaneCell cell = walk_.visit(o, d, inv, t);
+      jump = hn::IfThenElse(hn::And(visit, cell.empty), hn::Sub(cell.t_exit, t), jump);
+      hn::Store(hn::IfThenElse(hn::AndNot(cell.empty, visit), cell.t_exit, cell_end), df, s.cell_end);
+    }
+    hn::Store(jump, df, s.jump);
+  }
+
   const FixedScene& sc_;
   const RayContext& ctx_;
   BatchOut* out_;
+  const CellWalk walk_;
   const Grid grid_;
   const Shader shader_;
   const float* entries_;
