@@ -178,10 +178,12 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   const TfTable& table = *ctx.table;
-  LaneState lanes[kFixedPackets];  // every lane idle and zeroed until refill loads a ray
+  // MIP: one packet (two measured 0.88-0.92x its samples per core: no gather chain to overlap).
+  constexpr int kPackets = Mip ? 1 : kFixedPackets;
+  LaneState lanes[kPackets];  // every lane idle and zeroed until refill loads a ray
   int next = 0;
-  std::optional<Control> controls[kFixedPackets];
-  for (int q = 0; q < kFixedPackets; ++q) {
+  std::optional<Control> controls[kPackets];
+  for (int q = 0; q < kPackets; ++q) {
     controls[q].emplace(sc, batch, out, &lanes[q], &next);
     LaneState& s = lanes[q];
     s = LaneState{};
@@ -267,11 +269,11 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(hn::RebindMask(di, opaque), hn::Set(di, -1), hn::Load(di, s.cell_end)), di, s.cell_end);
     return true;
   };
-  int busy = kFixedPackets;
-  bool running[kFixedPackets];
+  int busy = kPackets;
+  bool running[kPackets];
   for (bool& r : running) r = true;
   while (busy > 0)
-    for (int q = 0; q < kFixedPackets; ++q)
+    for (int q = 0; q < kPackets; ++q)
       if (running[q] && !(running[q] = step(lanes[q], *controls[q]))) --busy;
 }
 
