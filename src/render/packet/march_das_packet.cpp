@@ -237,9 +237,11 @@ class DasStepper {
     // The next sample: its value and the gradient of the step after, fetched together.
     const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
     const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
-    const VF vn = grid_.template value<T>(grid_.locate(pnx, pny, pnz));
+    const Cell cell_n = grid_.locate(pnx, pny, pnz);
+    const VF vn = grid_.template value<T>(cell_n);
     const Gradient gn = grid_.nearest_gradient(pnx, pny, pnz);
     const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
+    if (sc_.shaded) grid_.prefetch_gradient(cell_n);  // the next step shades at pn
 
     if (!sc_.first_hit) {
       // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "dasray/gradient_code.h"
@@ -163,6 +164,23 @@ class Grid {
       return hn::Mul(lerp(c0, c1, c.w), grad_scale_);
     };
     return {tri(gx), tri(gy), tri(gz)};
+  }
+
+  // Prefetches the cache lines of the compact codes that gradient(c) will read (the four
+  // (y, z) rows of the cell; the x-neighbour shares its line but at a line's end).
+  HWY_INLINE void prefetch_gradient(const Cell& c) const {
+    if (!compact()) return;
+    const DI di;
+    const VI b = hn::Mul(c.index, hn::Set(di, 3));
+    alignas(64) std::int32_t off[4][kMaxLanes];
+    hn::Store(b, di, off[0]);
+    hn::Store(hn::Add(b, code_oy_), di, off[1]);
+    hn::Store(hn::Add(b, code_oz_), di, off[2]);
+    hn::Store(hn::Add(b, hn::Add(code_oy_, code_oz_)), di, off[3]);
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(codes_);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int r = 0; r < 4; ++r)
+      for (int l = 0; l < W; ++l) hwy::Prefetch(bytes + off[r][l]);
   }
 
   // GradientTable::nearest: the entry at the voxel nearest to p (clamped, +0.5, truncated).
