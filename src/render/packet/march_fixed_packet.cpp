@@ -44,6 +44,7 @@ struct LaneState {
   alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
+  bool drew = false;  // some lane drew a sample in the last step
 };
 
 class Control {
@@ -225,6 +226,14 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
 
     const Cell cell = grid.locate(px, py, pz);
     const VF value = grid.value<T>(cell);
+    if (shaded && s.drew) {
+      // A packet that drew last step likely draws again: prefetch the codes the next sample
+      // (one step on, near enough) shades from, while this step's gathers wait.
+      const VF ddx = hn::Mul(hn::Load(df, s.dx), dt), ddy = hn::Mul(hn::Load(df, s.dy), dt);
+      const VF ddz = hn::Mul(hn::Load(df, s.dz), dt);
+      grid.prefetch_gradient(grid.locate(hn::Add(px, ddx), hn::Add(py, ddy), hn::Add(pz, ddz)));
+    }
+
     if constexpr (Mip) {  // march_mip: the running maximum, nothing else
       const VF v_max = hn::Load(df, s.tau);
       hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
@@ -242,7 +251,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     const MF opaque = hn::And(busy, hn::Ge(tau, term));
 
     const MF draw = hn::And(busy, hn::Gt(sigma, zero));
-    if (!hn::AllFalse(df, draw)) {
+    s.drew = !hn::AllFalse(df, draw);
+    if (s.drew) {
       VF alpha = hn::GatherIndex(df, ctx.nominal_alpha.data(), entry);
       const MF short_segment = hn::AndNot(hn::Eq(len, dt), draw);
       if (!hn::AllFalse(df, short_segment)) {  // the clipped last segment: exp, per lane
