@@ -12,6 +12,7 @@
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.
 #include <cmath>
+#include <optional>
 #include <cstring>
 
 #include "packet_batch.h"
@@ -43,12 +44,14 @@ struct LaneState {
   alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
+  bool drew = false;  // some lane drew a sample in the last step
 };
 
 class Control {
  public:
-  Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s)
-      : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip) {}
+  // `next` is the tile's next ray, shared by the packets that march the tile together.
+  Control(const FixedScene& scene, const RayBatch& batch, BatchOut* out, LaneState* s, int* next)
+      : ctx_(*scene.ctx), batch_(batch), out_(out), s_(s), mip_(scene.mip), next_(next) {}
 
   // Brings lane l to a ray it must march (k < n, not opaque), finishing its ray and taking
   // the tile's next ones as needed; leaves it idle for good when the tile has no ray left.
@@ -57,8 +60,8 @@ class Control {
     LaneState& s = *s_;
     for (;;) {
       if (s.ray[l] < 0) {
-        if (next_ >= batch_.count) return idle(l);
-        load(l, next_++);
+        if (*next_ >= batch_.count) return idle(l);
+        load(l, (*next_)++);
         continue;
       }
       if (s.opaque[l] || s.k[l] >= s.n[l]) {
@@ -73,12 +76,7 @@ class Control {
   void load(int l, int i) {
     LaneState& s = *s_;
     s.ray[l] = i;
-    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
-    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
-    s.t0[l] = batch_.t0[i], s.t1[l] = batch_.t1[i], s.off[l] = batch_.offset[i];
-    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
-    const RayInverse inverse(IndexRay{{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}});
-    s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
+    take_ray(batch_, i, l, &s);
     const float n = std::ceil((s.t1[l] - s.t0[l]) / ctx_.step_mm);
     s.n[l] = n > 0 ? static_cast<int>(n) : 0;
     s.k[l] = 0;
@@ -117,8 +115,17 @@ class Control {
   BatchOut* out_;
   LaneState* s_;
   bool mip_;
-  int next_ = 0;
+  int* next_;
 };
+
+#ifndef DASRAY_WALKS_PER_STEP
+#define DASRAY_WALKS_PER_STEP 1
+#endif
+// Cell-walk passes per step: a lane still in empty cells after them takes no sample this
+// step and walks on in the next, while the other lanes sample, instead of every lane waiting
+// for the longest chain of empty cells (native Cranium, fixed 0.5 + skipping: +15 % samples
+// per core with 1 pass, +11 % with 2; lane use falls to 81 %, since a walking lane counts idle).
+constexpr int kWalksPerStep = DASRAY_WALKS_PER_STEP;
 
 // Brings every lane to a sample it must take: finishing and refilling in scalar code for the
 // lanes whose ray ended, and for the others march_fixed's cell walk in lanes -- a lane in an
@@ -127,7 +134,7 @@ class Control {
 HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& s, int W, VF dt) {
   const DF df;
   const DI di;
-  for (;;) {
+  for (int walks = 0; walks < kWalksPerStep;) {
     const VI k = hn::Load(di, s.k), cell_end = hn::Load(di, s.cell_end), n = hn::Load(di, s.n);
     const auto need = hn::AndNot(hn::Ne(hn::Load(di, s.idle), hn::Zero(di)), hn::Not(hn::Lt(k, cell_end)));
     if (hn::AllFalse(di, need)) return;
@@ -150,6 +157,7 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
     const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
     const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
     const LaneCell cell = walk.visit(o, d, inv, t);
+    ++walks;
     const VI exit_k = lane_first_sample(cell.t_exit, t0, hn::GetLane(dt), off, n);
     const VI next = hn::IfThenElse(hn::Gt(exit_k, k), exit_k, hn::Add(k, hn::Set(di, 1)));
     const auto empty = hn::RebindMask(di, cell.empty);
@@ -158,6 +166,12 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
   }
 }
 
+#ifndef DASRAY_FIXED_PACKETS
+#define DASRAY_FIXED_PACKETS 2
+#endif
+// Packets that march a tile together, stepped in turn (as in march_das_packet.cpp).
+constexpr int kFixedPackets = DASRAY_FIXED_PACKETS;
+
 template <class T, bool Mip>
 void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const DF df;
@@ -165,15 +179,16 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   const TfTable& table = *ctx.table;
-  LaneState s{};  // every lane idle and zeroed until refill loads a ray
-  Control control(sc, batch, out, &s);
-  for (int l = 0; l < W; ++l) {
-    s.ray[l] = -1;
-    s.k[l] = 0;
-    s.cell_end[l] = 0;
-    s.opaque[l] = 0;
-    s.idle[l] = 0;
-    s.n[l] = 0;
+  // MIP: one packet (two measured 0.88-0.92x its samples per core: no gather chain to overlap).
+  constexpr int kPackets = Mip ? 1 : kFixedPackets;
+  LaneState lanes[kPackets];  // every lane idle and zeroed until refill loads a ray
+  int next = 0;
+  std::optional<Control> controls[kPackets];
+  for (int q = 0; q < kPackets; ++q) {
+    controls[q].emplace(sc, batch, out, &lanes[q], &next);
+    LaneState& s = lanes[q];
+    s = LaneState{};
+    for (int l = 0; l < W; ++l) s.ray[l] = -1;
   }
   for (int i = 0; i < batch.count; ++i) {
     out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
@@ -188,11 +203,13 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const VF term = hn::Set(df, ctx.termination_depth_mm);
   const bool shaded = sc.shaded;
 
-  for (;;) {
+  // One step of every busy lane of a packet; false once the packet has no ray left.
+  const auto step = [&](LaneState& s, Control& control) HWY_ATTR -> bool {
     settle_lanes(control, walk, s, W, dt);
     const VI kk = hn::Load(di, s.k);
     const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
-    if (hn::AllFalse(di, busy_i)) break;  // every lane idle: the tile is done
+    if (hn::AllFalse(di, busy_i))  // every lane idle (the packet is done), or still walking
+      return !hn::AllFalse(di, hn::Eq(hn::Load(di, s.idle), hn::Zero(di)));
     const MF busy = hn::RebindMask(df, busy_i);
     const std::size_t busy_count = hn::CountTrue(df, busy);
     out->samples += static_cast<std::int64_t>(busy_count);
@@ -209,11 +226,19 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
 
     const Cell cell = grid.locate(px, py, pz);
     const VF value = grid.value<T>(cell);
+    if (shaded && s.drew) {
+      // A packet that drew last step likely draws again: prefetch the codes the next sample
+      // (one step on, near enough) shades from, while this step's gathers wait.
+      const VF ddx = hn::Mul(hn::Load(df, s.dx), dt), ddy = hn::Mul(hn::Load(df, s.dy), dt);
+      const VF ddz = hn::Mul(hn::Load(df, s.dz), dt);
+      grid.prefetch_gradient(grid.locate(hn::Add(px, ddx), hn::Add(py, ddy), hn::Add(pz, ddz)));
+    }
+
     if constexpr (Mip) {  // march_mip: the running maximum, nothing else
       const VF v_max = hn::Load(df, s.tau);
       hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
       hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
-      continue;
+      return true;
     }
 
     // Classification and optical depth.
@@ -226,7 +251,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     const MF opaque = hn::And(busy, hn::Ge(tau, term));
 
     const MF draw = hn::And(busy, hn::Gt(sigma, zero));
-    if (!hn::AllFalse(df, draw)) {
+    s.drew = !hn::AllFalse(df, draw);
+    if (s.drew) {
       VF alpha = hn::GatherIndex(df, ctx.nominal_alpha.data(), entry);
       const MF short_segment = hn::AndNot(hn::Eq(len, dt), draw);
       if (!hn::AllFalse(df, short_segment)) {  // the clipped last segment: exp, per lane
@@ -251,7 +277,14 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
     hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
     hn::Store(hn::IfThenElse(hn::RebindMask(di, opaque), hn::Set(di, -1), hn::Load(di, s.cell_end)), di, s.cell_end);
-  }
+    return true;
+  };
+  int busy = kPackets;
+  bool running[kPackets];
+  for (bool& r : running) r = true;
+  while (busy > 0)
+    for (int q = 0; q < kPackets; ++q)
+      if (running[q] && !(running[q] = step(lanes[q], *controls[q]))) --busy;
 }
 
 template <bool Mip>

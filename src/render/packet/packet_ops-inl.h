@@ -10,8 +10,10 @@
 #endif
 
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "dasray/gradient_code.h"
@@ -30,6 +32,17 @@ using VI = hn::Vec<DI>;
 using MF = hn::Mask<DF>;
 
 constexpr int kMaxLanes = 16;
+
+// Calls fn(l) for every lane l set in `mask`, lowest first: the per-lane scalar control
+// touches only the lanes that need it instead of testing all W each step.
+template <class D, class Fn>
+HWY_INLINE void for_each_lane(D d, hn::Mask<D> mask, Fn&& fn) {
+  alignas(8) std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, mask, bytes);
+  std::uint64_t bits;
+  std::memcpy(&bits, bytes, sizeof bits);
+  for (; bits != 0; bits &= bits - 1) fn(__builtin_ctzll(bits));
+}
 
 HWY_INLINE VF lerp(VF a, VF b, VF t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); }
 
@@ -151,6 +164,23 @@ class Grid {
       return hn::Mul(lerp(c0, c1, c.w), grad_scale_);
     };
     return {tri(gx), tri(gy), tri(gz)};
+  }
+
+  // Prefetches the cache lines of the compact codes that gradient(c) will read (the four
+  // (y, z) rows of the cell; the x-neighbour shares its line but at a line's end).
+  HWY_INLINE void prefetch_gradient(const Cell& c) const {
+    if (!compact()) return;
+    const DI di;
+    const VI b = hn::Mul(c.index, hn::Set(di, 3));
+    alignas(64) std::int32_t off[4][kMaxLanes];
+    hn::Store(b, di, off[0]);
+    hn::Store(hn::Add(b, code_oy_), di, off[1]);
+    hn::Store(hn::Add(b, code_oz_), di, off[2]);
+    hn::Store(hn::Add(b, hn::Add(code_oy_, code_oz_)), di, off[3]);
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(codes_);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int r = 0; r < 4; ++r)
+      for (int l = 0; l < W; ++l) hwy::Prefetch(bytes + off[r][l]);
   }
 
   // GradientTable::nearest: the entry at the voxel nearest to p (clamped, +0.5, truncated).
