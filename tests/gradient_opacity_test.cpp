@@ -5,6 +5,7 @@
 
 #include <fstream>
 
+#include "dasray/names.h"
 #include "dasray/phantom.h"
 #include "dasray/render.h"
 #include "dasray/transfer_function.h"
@@ -68,13 +69,16 @@ TransferFunction flat(float opacity) {
   return TransferFunction({{-10, {1, 1, 1, opacity}}, {400, {1, 1, 1, opacity}}}, "flat");
 }
 
-TEST(GradientOpacity, ScalesOpacityByTheFactorOfTheGradientMagnitudePerMm) {
+// On the ramp (|grad| 5 per mm inside), a gradient opacity of 0 at 0 and 1 at 10 per mm halves
+// every sample's opacity: the image of the TF of half the opacity. Returns the halved render.
+RenderResult expect_half_opacity(RenderMode mode) {
   const Volume v = ramp();
   RenderParams p = view();
+  p.mode = mode;
   p.shading.enabled = false;
   p.crop = CropBox{2, 21, 0, 23, 0, 23};  // away from the faces, where differences are one-sided
   TransferFunction half = flat(0.05f);
-  half.set_gradient_opacity({{0, 0.0f}, {10, 1.0f}});  // 5 per mm -> 0.5
+  half.set_gradient_opacity({{0, 0.0f}, {10, 1.0f}});
   const RenderResult a = render(v, half, p);
   const RenderResult b = render(v, flat(0.025f), p);
   double worst = 0, lit = 0;
@@ -82,8 +86,17 @@ TEST(GradientOpacity, ScalesOpacityByTheFactorOfTheGradientMagnitudePerMm) {
     worst = std::max(worst, double(std::fabs(a.image.pixels[i] - b.image.pixels[i])));
     lit += b.image.pixels[i] > 0.05f;
   }
-  EXPECT_LT(worst, 2e-4);
-  EXPECT_GT(lit, 1000);
+  EXPECT_LT(worst, 2e-4) << render_mode_name(mode);
+  EXPECT_GT(lit, 1000) << render_mode_name(mode);
+  return a;
+}
+
+TEST(GradientOpacity, ScalesOpacityByTheFactorOfTheGradientMagnitudePerMm) {
+  const RenderResult a = expect_half_opacity(RenderMode::fixed);
+  const Volume v = ramp();
+  RenderParams p = view();
+  p.shading.enabled = false;
+  p.crop = CropBox{2, 21, 0, 23, 0, 23};
   // Were the magnitude per voxel (10) instead of per mm (5), the factor would be 1.
   const RenderResult full = render(v, flat(0.05f), p);
   double gap = 0;
@@ -103,10 +116,38 @@ TEST(GradientOpacity, TransferFunctionJsonCarriesIt) {
   ASSERT_EQ(tf.gradient_opacity().size(), 2u);
   EXPECT_FLOAT_EQ(tf.gradient_factor(25), 0.25f);
   EXPECT_THROW(load_transfer_function(bad), Error);
-  // DAS does not apply it yet, and says so.
+  // The bounded DAS rule does not apply it yet, and says so.
   RenderParams p = view();
   p.mode = RenderMode::das;
+  p.das.rule = DasRule::bounded;
   EXPECT_THROW(render(make_phantom("shepp-logan", 32), tf, p), Error);
+}
+
+// DAS (the paper's rule) applies it to each piece, from the gradient at the piece's shading
+// point, and decides early termination from the scaled optical depth.
+TEST(GradientOpacity, DasZeroRendersNothingAndOneRendersTodaysImage) {
+  const Volume v = make_phantom("shepp-logan", 64);
+  RenderParams p = view();
+  p.mode = RenderMode::das;
+  TransferFunction zero = bone();
+  zero.set_gradient_opacity({{0, 0.0f}});
+  for (float x : render(v, zero, p).image.pixels) ASSERT_EQ(x, 0.0f);
+  TransferFunction ones = bone();
+  ones.set_gradient_opacity({{0, 1.0f}, {1e7, 1.0f}, {2e7, 0.0f}});
+  for (bool skip : {true, false}) {
+    p.empty_space_skipping = skip;
+    EXPECT_EQ(render(v, ones, p).image.pixels, render(v, bone(), p).image.pixels) << "skipping " << skip;
+  }
+  p.distance.fn = DistanceFunction::f2;
+  EXPECT_EQ(render(v, ones, p).image.pixels, render(v, bone(), p).image.pixels);
+  // das-iso draws the surface: the gradient opacity changes nothing there.
+  p.mode = RenderMode::das_iso;
+  EXPECT_EQ(render(v, zero, p).image.pixels, render(v, bone(), p).image.pixels);
+}
+
+TEST(GradientOpacity, DasScalesOpacityAsFixedStepDoes) {
+  // Piece by piece, whatever DAS's steps are.
+  expect_half_opacity(RenderMode::das);
 }
 
 }  // namespace

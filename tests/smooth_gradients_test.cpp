@@ -54,7 +54,13 @@ TEST(SmoothGradients, MarschnerLobbWithThickSlices) {
     std::printf(", smoothed sigma %.2f slice %.2f dB", sigma, psnr);
     best = std::max(best, psnr);
   }
-  std::printf("\n");
+  RenderParams cubic = p;
+  cubic.filter = Filter::cubic;
+  const double spline = test::psnr_rgb8(render(v, tf, cubic).image, reference);
+  std::printf(", tricubic B-spline %.2f dB\n", spline);
+  // The issue's floor: the smoother reconstruction at least 3 dB above trilinear (measured:
+  // 31.17 -> 36.30 dB).
+  EXPECT_GE(spline, plain + 3.0);
   // Measured: +0.07 dB at sigma = 1 slice, not the 3 dB the issue asks: on this signal the error is
   // in the reconstructed values (classification), which shading gradients cannot fix. The floor
   // here is that smoothing along the thick axis alone never costs accuracy.

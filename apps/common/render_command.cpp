@@ -187,6 +187,8 @@ RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const 
       p.camera.fit_radius_mm = length(half);
     }
   }
+  if (o.smooth_gradients_mm > 0 && p.filter == Filter::cubic)
+    throw Error(ErrorKind::argument, "--smooth-gradients: not with --filter cubic (the spline shades from its own gradient)");
   if (o.smooth_gradients_mm > 0)
     d.smooth_gradients = std::make_shared<GradientTable>(gaussian_smoothed(volume, o.smooth_gradients_mm),
                                                          p.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
@@ -287,7 +289,7 @@ void add_render_options(CLI::App* cmd, RenderOptions* o) {
       ->check(CLI::Range(0, 64));
   cmd->add_option("--step-gradient", o->step_gradient, "DAS step gradient: nearest (the paper) or trilinear")
       ->check(CLI::IsMember(filter_names()));
-  cmd->add_option("--filter", o->filter, "Reconstruction: trilinear or nearest")
+  cmd->add_option("--filter", o->filter, "Reconstruction: trilinear, nearest or cubic (tricubic B-spline, for thick-slice scans; slower)")
       ->check(CLI::IsMember(filter_names()));
   cmd->add_option("--preset", o->tf.preset,
                   "ct-bone, ct-soft, ct-angio, ct-lung (HU); mr-default, mr-mip, gray, gray-mip (foreground "

@@ -31,8 +31,8 @@ inline constexpr std::array<NamedValue<RenderMode>, 7> kRenderModeNames{{{"fixed
                                                                          {"das-iso", RenderMode::das_iso},
                                                                          {"minip", RenderMode::minip},
                                                                          {"aip", RenderMode::aip}}};
-inline constexpr std::array<NamedValue<Filter>, 2> kFilterNames{
-    {{"trilinear", Filter::trilinear}, {"nearest", Filter::nearest}}};
+inline constexpr std::array<NamedValue<Filter>, 3> kFilterNames{
+    {{"trilinear", Filter::trilinear}, {"nearest", Filter::nearest}, {"cubic", Filter::cubic}}};
 inline constexpr std::array<NamedValue<DistanceFunction>, 6> kDistanceFunctionNames{
     {{"none", DistanceFunction::none},
      {"step", DistanceFunction::step},

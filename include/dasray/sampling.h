@@ -12,7 +12,9 @@ struct Vec3f {
   float x = 0, y = 0, z = 0;
 };
 
-enum class Filter { nearest, trilinear };
+// cubic: the interpolating tricubic B-spline (bspline.h); the renderer samples it from a
+// coefficient volume, so the per-voxel sample<T, F>() below knows only the other two.
+enum class Filter { nearest, trilinear, cubic };
 
 // Non-owning view of a volume's voxels of type T with precomputed strides.
 template <class T>
@@ -78,6 +80,7 @@ template <class T>
 
 template <class T, Filter F>
 [[gnu::always_inline]] inline float sample(const GridView<T>& g, Vec3f p) {
+  static_assert(F != Filter::cubic, "cubic samples a coefficient grid: sample_bspline() (bspline.h)");
   if constexpr (F == Filter::nearest) return sample_nearest(g, p);
   else return sample_trilinear(g, p);
 }

@@ -29,7 +29,8 @@ views = ("anterior", "posterior", "left", "right", "superior", "inferior")
 # Options of `dasray render` that make no sense on an in-memory volume: the input and its
 # loading (dasray.read takes those) and the outputs (the Rendering is the output).
 _READER_OPTIONS = ("dims", "type", "spacing", "endian", "header-bytes", "series", "allow-irregular-spacing",
-                   "resample")
+                   "resample", "orientation", "flip")
+_REPEATABLE = {"flip"}  # flip=("x", "z") is --flip=x --flip=z, in order
 _NOT_RENDER_OPTIONS = set(_READER_OPTIONS) | {"phantom", "phantom-size", "output", "float-output", "json",
                                               "help"}
 _OPTIONS = {name: (is_flag, description) for name, is_flag, description in _dasray._render_options()
@@ -77,6 +78,9 @@ def _arguments(options, known):
             if value:
                 args.append("--" + name)
             continue
+        if name in _REPEATABLE and not isinstance(value, str):
+            args.extend(f"--{name}={_text(item, keyword)}" for item in value)
+            continue
         args.append(f"--{name}={_text(value, keyword)}")  # '=' keeps a negative number a value
     return args
 
@@ -86,7 +90,9 @@ def read(path, **reader_options):
 
     reader_options are its volume flags: dims=(x, y, z), type="int16", spacing=(x, y, z) and
     endian, header_bytes for a raw file; series, allow_irregular_spacing for DICOM;
-    resample=(x, y, z). Returns a Volume that owns its voxels (`.array` is a read-only
+    resample=(x, y, z); orientation="RAS" (a three-letter code: where the x, y, z index axes
+    point, for a file whose header has none or a wrong one) and flip="x" or flip=("x", "z")
+    (reverse index axes in the patient frame, in order), as the CLI's --orientation / --flip. Returns a Volume that owns its voxels (`.array` is a read-only
     [z, y, x] view). Raises OSError for a missing or malformed file, ValueError for bad options.
     """
     known = {name: name == "allow-irregular-spacing" for name in _READER_OPTIONS}

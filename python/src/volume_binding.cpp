@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "bindings.h"
+#include "dasray/orientation.h"
 #include "dasray/phantom.h"
 #include "py_volume.h"
 #include "volume_source.h"
@@ -115,6 +116,8 @@ void bind_volume(py::module_& m) {
       .def_property_readonly("spacing", [](const PyVolume& v) { return tuple3(v.spacing_mm()); })
       .def_property_readonly("origin", [](const PyVolume& v) { return tuple3(v.origin_mm()); })
       .def_property_readonly("direction", [](const PyVolume& v) { return direction_array(v.direction()); })
+      .def_property_readonly("orientation", [](const PyVolume& v) { return orientation_code(v.direction()); },
+                             "The three-letter code of the nearest axis-aligned orientation, e.g. 'LPS'.")
       .def_property_readonly("dtype", [](const PyVolume& v) { return py::dtype(numpy_name(v.type())); })
       .def_property_readonly("shape", [](const PyVolume& v) { return v.array().attr("shape"); })
       .def_property_readonly("dims", [](const PyVolume& v) {

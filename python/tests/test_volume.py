@@ -136,3 +136,26 @@ def test_bad_arrays_raise_value_error():
         dasray.Volume(np.zeros((3, 3, 3), np.uint8), direction=np.ones((3, 3)))
     with pytest.raises(ValueError, match="dtype"):
         dasray.Volume(np.zeros((3, 3, 3), np.complex64))
+
+
+def test_read_sets_or_corrects_the_orientation_of_a_raw_file(tmp_path):
+    """A raw file has no orientation: orientation= sets it and flip= reverses axes, as the CLI's
+    --orientation / --flip do; the voxels stay as they are, only the patient frame moves."""
+    arr = head(24)
+    raw = tmp_path / "head.raw"
+    arr.tofile(raw)
+    layout = dict(dims=(24, 24, 24), type="int16")
+    plain = dasray.read(raw, **layout)
+    assert plain.orientation == "LPS" and np.array_equal(plain.direction, np.eye(3))
+    ras = dasray.read(raw, orientation="RAS", **layout)
+    assert ras.orientation == "RAS"
+    assert np.allclose(ras.direction, np.diag([-1.0, -1.0, 1.0]))
+    assert np.array_equal(ras.array, plain.array)
+    flipped = dasray.read(raw, flip=("x", "z"), **layout)
+    assert np.allclose(flipped.direction, np.diag([-1.0, 1.0, -1.0])) and flipped.orientation == "RPI"
+    # The same picture as a Volume given that direction by hand, with the box centre kept.
+    by_hand = dasray.Volume(arr, direction=np.diag([-1.0, 1.0, -1.0]), origin=flipped.origin)
+    assert np.array_equal(dasray.render(flipped, size=(32, 32)).rgb, dasray.render(by_hand, size=(32, 32)).rgb)
+    assert not np.array_equal(dasray.render(flipped, size=(32, 32)).rgb, dasray.render(plain, size=(32, 32)).rgb)
+    with pytest.raises(ValueError, match="XYZ"):
+        dasray.read(raw, orientation="XYZ", **layout)

@@ -1,5 +1,6 @@
 #pragma once
 // The two things a ray can sample: voxels through a filter, or an analytic world function.
+#include "dasray/bspline.h"
 #include "dasray/render.h"
 #include "dasray/sampling.h"
 #include "ray_context.h"
@@ -36,6 +37,17 @@ struct VoxelField {
 #endif
     values_one_by_one(*this, r, out);
   }
+};
+
+// The tricubic B-spline (--filter cubic) of a volume, from its coefficient volume; shading takes
+// the spline's one-voxel central difference. Scalar only: the packet core and the AVX2 runs read voxels.
+struct CubicField {
+  GridView<float> coefficients;
+
+  explicit CubicField(const Volume& bspline_coefficients) : coefficients(bspline_coefficients) {}
+  float value(Vec3f p) const { return sample_bspline(coefficients, p); }
+  Vec3f gradient(Vec3f p) const { return gradient_bspline_central(coefficients, p); }
+  void values(const simd::RunGeometry& r, float* out) const { values_one_by_one(*this, r, out); }
 };
 
 // Evaluates a world-space function at index-space points. It follows the voxel field's

@@ -15,6 +15,7 @@
 #include "dasray/gradient_table.h"
 #include "dasray/preintegration.h"
 #include "march.h"
+#include "march_gradient_opacity.h"
 
 namespace dasray {
 
@@ -30,6 +31,11 @@ struct DasPiece {
 // das (first_hit_only = false): pieces are classified and composited; early termination is
 // decided while sampling from the optical depth, as in march_fixed. das_iso: the first
 // crossing is returned as an opaque shaded surface.
+//
+// With a gradient-magnitude opacity (march_gradient_opacity.h) a piece's opacity depends on
+// the gradient at its shading point, which only drawing fetches; so the optical depth, and
+// early termination with it, are then counted while drawing. Where the factor is 1 the sum
+// is the same, term for term, so the image is too (gradient_opacity_test checks it).
 template <class Field, Filter StepGradient>
 PixelOut march_das(const Field& field, const GradientTable& gradients, const RayContext& ctx, const IndexRay& ray,
                    const ShadingRay& view, float t0, float t1, float offset, bool first_hit_only, RayCounters* counters) {
@@ -61,6 +67,7 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     auto add_piece = [&](float t_piece, float length, std::uint32_t e) {
       const float w = depth_weight(ctx, t_piece, t0);
       pieces[m++] = {ray.at(t_piece), length, w, e, {}};
+      if (ctx.gradient_opacity) return;  // counted while drawing
       tau += optical_depth_mm(ctx, table.entries[e].a, length, w);
       if (tau >= ctx.termination_depth_mm) opaque = done = true;
     };
@@ -119,11 +126,23 @@ PixelOut march_das(const Field& field, const GradientTable& gradients, const Ray
     const std::uint64_t c1 = stage_ticks();
     // Drawing: shade and composite the pieces front to back (eq. 12–14).
     for (int i = 0; i < m; ++i) {
-      const Rgba& entry = ctx.preintegration ? pieces[i].cls : table.entries[pieces[i].entry];
-      if (entry.a <= 0.0f || pieces[i].length <= 0.0f) continue;
-      const float alpha =
-          (1.0f - std::exp(-entry.a * pieces[i].length / ctx.voxel_mm)) * pieces[i].weight;
-      composite_over(&out.color, shade(ctx, entry, shading_gradient(field, ctx, pieces[i].point), view), alpha);
+      const DasPiece& piece = pieces[i];
+      const Rgba& entry = ctx.preintegration ? piece.cls : table.entries[piece.entry];
+      if (entry.a <= 0.0f || piece.length <= 0.0f) continue;
+      const Vec3f g = shading_gradient(field, ctx, piece.point);
+      float sigma = entry.a;
+      if (ctx.gradient_opacity) {
+        const float factor = gradient_opacity_factor(ctx, g);
+        if (factor <= 0.0f) continue;
+        if (factor != 1.0f) sigma = gradient_scaled_sigma(entry.a, factor);
+        tau += optical_depth_mm(ctx, sigma, piece.length, piece.weight);
+      }
+      const float alpha = (1.0f - std::exp(-sigma * piece.length / ctx.voxel_mm)) * piece.weight;
+      composite_over(&out.color, shade(ctx, entry, g, view), alpha);
+      if (ctx.gradient_opacity && tau >= ctx.termination_depth_mm) {
+        opaque = done = true;
+        break;
+      }
     }
     if (first_hit_only && !std::isinf(out.depth_mm)) {
       const Rgba lit = shade(ctx, ctx.iso_color, shading_gradient(field, ctx, ray.at(out.depth_mm)), view);

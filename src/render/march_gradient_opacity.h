@@ -23,6 +23,11 @@ inline float gradient_opacity_factor(const RayContext& ctx, Vec3f g) {
   return ctx.gradient_opacity->gradient_factor(std::sqrt(len2));
 }
 
+// The extinction per voxel length of a sample whose per-voxel opacity 1 - exp(-a) is scaled by
+// `factor` (in (0, 1)): the scaled opacity is then corrected for any segment length as every
+// opacity is. Shared by the fixed march below and DAS (march_das.h).
+inline float gradient_scaled_sigma(float a, float factor) { return -std::log1p(-factor * (1.0f - std::exp(-a))); }
+
 // Classifies, shades and composites the sample at t standing for a segment `length` long (the
 // gradient factor applied when the TF has one) and adds its optical depth to *tau. Shared with
 // march_labels.h, whose scan samples are these.
@@ -40,9 +45,7 @@ void composite_scan_sample(const Field& field, const RayContext& ctx, const Inde
   if (factor == 1.0f) {
     alpha = length == ctx.step_mm ? ctx.nominal_alpha[e] : 1.0f - std::exp(-entry.a * length / ctx.voxel_mm);
   } else {
-    // The per-voxel opacity scaled, then corrected for the segment as any opacity is.
-    const float a = factor * (1.0f - std::exp(-entry.a));
-    sigma = -std::log1p(-a);
+    sigma = gradient_scaled_sigma(entry.a, factor);
     alpha = 1.0f - std::exp(-sigma * length / ctx.voxel_mm);
   }
   const float weight = depth_weight(ctx, t, t0);

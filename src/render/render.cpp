@@ -71,6 +71,8 @@ void validate(const RenderParams& p) {
   if (!(d.epsilon > 0) || d.max_iterations < 0 || d.max_iterations > 64)
     bad("DAS bisection: expected epsilon > 0 and 0..64 iterations");
   if (!(d.tolerance > 0 && d.tolerance <= 1)) bad("DAS tolerance " + std::to_string(d.tolerance) + ": expected (0, 1]");
+  if (d.step_gradient == Filter::cubic) bad("DAS step gradient: nearest or trilinear (the gradient table's lookups)");
+  if (p.filter == Filter::cubic && p.brick) throw Error(ErrorKind::unsupported, "--filter cubic: not in brick (sort-last) renders");
 }
 
 // The preprocessing stage of the baseline: classification table and ray-space constants.
@@ -106,9 +108,11 @@ RayContext make_context(const Volume& geometry, const TransferFunction& tf, cons
   ctx.inv_diagonal_mm = static_cast<float>(1.0 / (2.0 * world_radius(geometry)));
   ctx.mip_lo = static_cast<float>(tf.value_lo());
   ctx.mip_scale = tf.value_hi() > tf.value_lo() ? static_cast<float>(1.0 / (tf.value_hi() - tf.value_lo())) : 1.0f;
-  if (tf.has_gradient_opacity()) {
-    if (p.mode == RenderMode::das || p.mode == RenderMode::das_iso)
-      throw Error(ErrorKind::unsupported, "gradient opacity: rendered in fixed mode only so far (not das)");
+  // das-iso draws a surface and the projections read values only: for them it changes nothing.
+  if (tf.has_gradient_opacity() && (p.mode == RenderMode::fixed || p.mode == RenderMode::das)) {
+    if (p.brick) throw Error(ErrorKind::unsupported, "gradient opacity: not in brick (sort-last) renders yet");
+    if (p.mode == RenderMode::das && p.das.rule == DasRule::bounded)
+      throw Error(ErrorKind::unsupported, "gradient opacity: not with --das-rule bounded yet (use --das-rule paper)");
     ctx.gradient_opacity = &tf;
   }
   // A gradient in index units (value per voxel) becomes value per mm: divide by spacing,
@@ -486,8 +490,18 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
                                      : TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
   if (params.brick) ctx.inv_diagonal_mm = brick_inverse_diagonal(*source, *params.brick);
+  // --filter cubic: the spline's coefficients (timed as preprocessing). It shades from its own
+  // gradient, and its macrocells hold the coefficients' ranges, which bound every sample of
+  // the spline (bspline.h), so skipping stays exact.
+  const bool cubic = params.filter == Filter::cubic;
+  Volume coefficients;
+  if (cubic) {
+    coefficients = bspline_coefficients(*source);
+    cells = nullptr;
+  }
   GradientTable built;
-  const bool shade_from_table = params.shading.enabled && params.shade_from_table && !is_projection(params.mode);
+  const bool shade_from_table =
+      params.shading.enabled && params.shade_from_table && !is_projection(params.mode) && !cubic;
   if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
     built = GradientTable(*source, params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
     gradients = &built;
@@ -509,7 +523,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     if (cells != nullptr && !(cells->voxel_dims() == source->dims()))
       throw Error(ErrorKind::argument, "macrocell grid was built for a volume of other dims");
     if (cells == nullptr) {
-      built_cells = MacrocellGrid(*source);
+      built_cells = MacrocellGrid(cubic ? coefficients : *source);
       cells = &built_cells;
     }
     occupancy = CellOccupancy(*cells, table, rule);
@@ -546,6 +560,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   // DAS bricks march in the brick's own index space: the crop box moves with it.
   const RenderParams shifted = params.brick && is_das(params.mode) ? shift_crop(params) : RenderParams{};
   const RenderParams& run = params.brick && is_das(params.mode) ? shifted : params;
+  if (cubic) return cast_all(CubicField(coefficients), *source, ctx, run, gradients, start, preprocess_ms);
   return visit_scalar(source->type(), [&](auto tag) {
     using T = decltype(tag);
     return params.filter == Filter::nearest

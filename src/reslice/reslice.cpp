@@ -107,6 +107,8 @@ void sample_rows(const Volume& volume, const ResliceParams& params, const std::v
 
 SliceImage reslice(const Volume& volume, const SlicePlane& plane, const ResliceParams& params) {
   if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot reslice an empty volume");
+  if (params.filter == Filter::cubic)
+    throw Error(ErrorKind::unsupported, "slice: --filter cubic renders in 3D only (slices are nearest or trilinear)");
   const Vec3 right = normalize(plane.right), down = normalize(plane.down);
   const Vec3 n = normalize(cross(right, down));
   if (!(length(n) > 0.5) || std::fabs(dot(right, down)) > 1e-6)

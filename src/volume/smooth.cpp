@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dasray/error.h"
+#include "dasray/float_copy.h"
 
 namespace dasray {
 
@@ -12,14 +13,9 @@ Volume gaussian_smoothed(const Volume& volume, double sigma_mm) {
   if (!(sigma_mm > 0) || !std::isfinite(sigma_mm))
     throw Error(ErrorKind::argument, "smoothing sigma " + std::to_string(sigma_mm) + ": expected a positive number of mm");
   const Dims d = volume.dims();
-  Volume out(d, ScalarType::float32, volume.spacing_mm(), volume.origin_mm());
-  out.set_direction(volume.direction());
+  Volume out = float32_copy(volume);
   float* a = out.data<float>();
   const std::int64_t n = d.voxel_count();
-  visit_scalar(volume.type(), [&](auto tag) {
-    const auto* v = volume.data<decltype(tag)>();
-    for (std::int64_t i = 0; i < n; ++i) a[i] = static_cast<float>(v[i]);
-  });
   std::vector<float> line, result;
   const std::int64_t size[3] = {d.x, d.y, d.z};
   const std::int64_t stride[3] = {1, d.x, d.x * d.y};
