@@ -1,4 +1,4 @@
-// MinIP and AIP against their analytic values on a ramp, a box phantom and a uniform volume.
+// MinIP, AIP and additive against their analytic values on a ramp, a box phantom and a uniform volume.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +85,38 @@ TEST(Projection, AipOfAUniformVolumeIsItsValueFromAnyView) {
   EXPECT_GT(hit, 1000);
   p.mode = RenderMode::minip;
   expect_centre(render(v, window, p), 0.7, 1e-6, "minip");
+}
+
+// A TF of constant opacity `a` (per voxel length) over the window [0, hi]: grey = v / hi. The
+// sum takes its extinction per voxel, sigma = -ln(1 - a).
+double sigma(double a) { return -std::log(1.0 - a); }
+
+TransferFunction constant_opacity(double hi, float a) {
+  return TransferFunction({{0, {1, 1, 1, a}}, {hi, {1, 1, 1, a}}}, "flat");
+}
+
+TEST(Projection, AdditiveSumsOpacityTimesWindowedValuePerVoxel) {
+  // Uniform 700 over the window [0, 1000]: each voxel length adds sigma * 0.7, and the anterior
+  // ray crosses the whole box, 32 voxels: sigma(0.01) * 0.7 * 32 = 0.2251.
+  const Volume uniform = make([](int, int, int) { return 700.0; });
+  expect_centre(render(uniform, constant_opacity(1000, 0.01f), params(RenderMode::additive)), sigma(0.01) * 0.7 * 32, 1e-4, "uniform");
+  // The sum does not depend on the step.
+  RenderParams coarse = params(RenderMode::additive);
+  coarse.step_voxels = 1.0;
+  expect_centre(render(uniform, constant_opacity(1000, 0.01f), coarse), sigma(0.01) * 0.7 * 32, 1e-4, "uniform, step 1");
+  // The ramp of the first test: its windowed mean is 0.5, so sigma(0.02) * 0.5 * 32.
+  const Volume ramp = make([](int, int j, int) { return 10.0 * j; });
+  expect_centre(render(ramp, constant_opacity(310, 0.02f), params(RenderMode::additive)), sigma(0.02) * 0.5 * 32, 1e-3, "ramp");
+  // A box of 1000 in 0 (voxels j = 8..19) with opacity and grey both rising from 0 at 0: the
+  // plateau [8, 19] adds 11 voxels of sigma(0.05), each one-voxel edge, where the trilinear
+  // field is linear, the integral of u * u, a third: sigma(0.05) * (11 + 2/3).
+  const Volume box = make([](int i, int j, int k) {
+    return (i >= 10 && i <= 21 && k >= 10 && k <= 21 && j >= 8 && j <= 19) ? 1000.0 : 0.0;
+  });
+  const TransferFunction ramp_opacity({{0, {1, 1, 1, 0.0f}}, {1000, {1, 1, 1, 0.05f}}}, "ramp");
+  expect_centre(render(box, ramp_opacity, params(RenderMode::additive)), sigma(0.05) * (11 + 2.0 / 3), 2e-3, "box");
+  // Past 1 it saturates, as a display does.
+  expect_centre(render(uniform, constant_opacity(1000, 0.5f), params(RenderMode::additive)), 1.0, 1e-6, "saturated");
 }
 
 }  // namespace

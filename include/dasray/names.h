@@ -24,13 +24,14 @@ struct NamedValue {
 };
 
 // Every RenderMode, in the order --help and the viewer list them.
-inline constexpr std::array<NamedValue<RenderMode>, 7> kRenderModeNames{{{"fixed", RenderMode::fixed},
+inline constexpr std::array<NamedValue<RenderMode>, 8> kRenderModeNames{{{"fixed", RenderMode::fixed},
                                                                          {"mip", RenderMode::mip},
                                                                          {"iso", RenderMode::iso},
                                                                          {"das", RenderMode::das},
                                                                          {"das-iso", RenderMode::das_iso},
                                                                          {"minip", RenderMode::minip},
-                                                                         {"aip", RenderMode::aip}}};
+                                                                         {"aip", RenderMode::aip},
+                                                                         {"additive", RenderMode::additive}}};
 inline constexpr std::array<NamedValue<Filter>, 3> kFilterNames{
     {{"trilinear", Filter::trilinear}, {"nearest", Filter::nearest}, {"cubic", Filter::cubic}}};
 inline constexpr std::array<NamedValue<DistanceFunction>, 6> kDistanceFunctionNames{

@@ -23,8 +23,9 @@ namespace dasray {
 // iso: first-hit isosurface at `isovalue`, refined by bisection; das: the paper's dynamic
 // adaptive sampling (eq. 7-9) with crossings refined by Algorithm 1 and composited by
 // eq. 12-14; das_iso: the first DAS crossing only, as an opaque surface; minip / aip: the
-// minimum / length-weighted mean value along the ray, windowed to grey as mip is.
-enum class RenderMode { fixed, mip, iso, das, das_iso, minip, aip };
+// minimum / length-weighted mean value along the ray, windowed to grey as mip is; additive:
+// VTK's additive blend, the sum of opacity x windowed value per voxel length, clamped to 1.
+enum class RenderMode { fixed, mip, iso, das, das_iso, minip, aip, additive };
 
 // Parameters of ray-casting DAS (docs/ALGORITHM.md explains the defaults).
 struct DasParams {

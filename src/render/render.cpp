@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "dasray/error.h"
+#include "dasray/names.h"
 #include "fields.h"
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
@@ -319,6 +320,9 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
           case RenderMode::aip:
             out = march_aip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
             break;
+          case RenderMode::additive:
+            out = march_additive(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
+            break;
           case RenderMode::iso:
             out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
             break;
@@ -384,7 +388,8 @@ RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const Re
 
 // The projections read values only: no shading, no gradients.
 bool is_projection(RenderMode mode) {
-  return mode == RenderMode::mip || mode == RenderMode::minip || mode == RenderMode::aip;
+  return mode == RenderMode::mip || mode == RenderMode::minip || mode == RenderMode::aip ||
+         mode == RenderMode::additive;
 }
 
 // What a ray looks for decides which cells it may skip; MIP looks at every value.
@@ -396,7 +401,8 @@ bool skip_rule_for(RenderMode mode, float isovalue, SkipRule* rule) {
     case RenderMode::das_iso: *rule = {false, true, isovalue}; return true;
     case RenderMode::mip:
     case RenderMode::minip:
-    case RenderMode::aip: return false;
+    case RenderMode::aip:
+    case RenderMode::additive: return false;
   }
   return false;
 }
@@ -413,6 +419,11 @@ void check_brick(const Volume& volume, const RenderParams& p) {
          b.owned.lo[a] <= b.owned.hi[a] && b.owned.hi[a] <= b.stored.hi[a];
   if (!ok) throw Error(ErrorKind::argument, "brick: the volume's dims, the stored box and the owned box do not nest");
   if (p.enhance) throw Error(ErrorKind::unsupported, "brick: fuzzy enhancement needs the whole volume");
+  // march_brick knows fixed, mip and iso (DAS bricks march as a whole volume does); the other
+  // projections would composite as fixed does.
+  if (p.mode == RenderMode::minip || p.mode == RenderMode::aip || p.mode == RenderMode::additive)
+    throw Error(ErrorKind::unsupported, "brick: mode " + render_mode_name(p.mode) +
+                                            ": sort-last renders take fixed, mip, iso, das and das-iso");
 }
 
 float brick_inverse_diagonal(const Volume& v, const BrickRegion& b) {
