@@ -36,7 +36,7 @@ TEST(Names, RenderModesRoundTrip) {
   }
   EXPECT_EQ(render_mode_names().size(), kRenderModeNames.size());
   EXPECT_EQ(test::argument_error_of([] { parse_render_mode("xray", "--mode"); }),
-            "--mode 'xray': expected one of fixed, mip, iso, das, das-iso, minip, aip");
+            "--mode 'xray': expected one of fixed, mip, iso, das, das-iso, minip, aip, additive");
 }
 
 TEST(Names, FiltersRoundTrip) {
@@ -45,8 +45,8 @@ TEST(Names, FiltersRoundTrip) {
     EXPECT_EQ(parse_filter(name), filter);
     EXPECT_EQ(filter_name(filter), name);
   }
-  EXPECT_EQ(test::argument_error_of([] { parse_filter("cubic", "--filter"); }),
-            "--filter 'cubic': expected one of trilinear, nearest");
+  EXPECT_EQ(test::argument_error_of([] { parse_filter("bicubic", "--filter"); }),
+            "--filter 'bicubic': expected one of trilinear, nearest, cubic");
 }
 
 TEST(Names, DistanceFunctionsRoundTrip) {
