@@ -69,7 +69,14 @@ void write_raw(const std::filesystem::path& path, const Volume& volume) {
                                   {"endian", "little"},          {"header_bytes", 0}};
   std::filesystem::path sidecar_path = path;
   sidecar_path += ".json";
-  write_file_atomically(sidecar_path, [&](std::ostream& out) { out << sidecar.dump(2) << '\n'; });
+  // Voxels without their sidecar are unreadable: a sidecar that cannot be written takes them along.
+  try {
+    write_file_atomically(sidecar_path, [&](std::ostream& out) { out << sidecar.dump(2) << '\n'; });
+  } catch (const Error&) {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
 }
 
 void write_nrrd(const std::filesystem::path& path, const Volume& volume, bool gzip) {

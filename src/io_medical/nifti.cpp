@@ -6,9 +6,11 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -311,6 +313,9 @@ void write_nifti(const fs::path& path, const Volume& volume, int nifti_version) 
   // Single files go to a temporary name with the same extension, then rename.
   const fs::path target =
       pair ? path : path.parent_path() / ("." + name + ".tmp" + std::to_string(::getpid()) + extension);
+  // niftilib prints its own line when it cannot open the file; find that out first, quietly.
+  if (!std::ofstream(target, std::ios::binary))
+    throw Error(ErrorKind::io, where + ": cannot create the file: " + std::strerror(errno));
   if (nifti_set_filenames(nim.get(), target.c_str(), 0, 1) != 0)
     throw Error(ErrorKind::io, where + ": niftilib rejected the file name");
   nim->data = const_cast<std::byte*>(volume.bytes().data());
