@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <fstream>
 
 #include "dasray/atomic_file.h"
@@ -15,6 +16,8 @@ static std::uint8_t to_byte(float v) {
 
 Image8 to_rgb8(const ImageF& rgba, float background) {
   if (rgba.channels != 4) throw Error(ErrorKind::argument, "to_rgb8 expects a 4-channel premultiplied image");
+  if (rgba.width < 0 || rgba.height < 0 || rgba.pixels.size() != std::size_t(rgba.width) * rgba.height * 4)
+    throw Error(ErrorKind::argument, "to_rgb8: the pixel buffer does not match its size");
   Image8 out{rgba.width, rgba.height, 3, {}};
   out.pixels.resize(std::size_t(rgba.width) * rgba.height * 3);
   for (std::size_t p = 0; p < std::size_t(rgba.width) * rgba.height; ++p) {
@@ -28,6 +31,13 @@ Image8 to_rgb8(const ImageF& rgba, float background) {
 static constexpr char kFloatMagic[8] = {'D', 'A', 'S', 'R', 'A', 'Y', 'F', '1'};
 
 void write_float_image(const std::filesystem::path& path, const ImageF& image) {
+  // Refuse here what read_float_image would refuse, so no unreadable dump is ever written.
+  if (image.channels != 1 && image.channels != 3 && image.channels != 4)
+    throw Error(ErrorKind::argument, path.string() + ": cannot write a float image with " +
+                                         std::to_string(image.channels) + " channels, expected 1, 3 or 4");
+  if (image.width <= 0 || image.height <= 0 || image.width > 65536 || image.height > 65536 ||
+      image.pixels.size() != std::size_t(image.width) * image.height * image.channels)
+    throw Error(ErrorKind::argument, path.string() + ": float image buffer does not match its size");
   write_file_atomically(path, [&](std::ostream& out) {
     const std::int32_t header[3] = {image.width, image.height, image.channels};
     out.write(kFloatMagic, sizeof kFloatMagic);
@@ -49,10 +59,21 @@ ImageF read_float_image(const std::filesystem::path& path) {
   if (header[0] <= 0 || header[1] <= 0 || header[0] > 65536 || header[1] > 65536 ||
       (header[2] != 1 && header[2] != 3 && header[2] != 4))
     throw Error(ErrorKind::format, path.string() + ": implausible float image header");
+  // Check the size against the file before allocating: a header may claim 64 GiB.
+  const std::uint64_t pixel_bytes = std::uint64_t(header[0]) * std::uint64_t(header[1]) * std::uint64_t(header[2]) * 4;
+  std::error_code ec;
+  const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  const std::uint64_t header_bytes = sizeof magic + sizeof header;
+  if (ec || file_bytes < header_bytes + pixel_bytes)
+    throw Error(ErrorKind::format, path.string() + ": float image is truncated");
+  if (file_bytes > header_bytes + pixel_bytes)
+    throw Error(ErrorKind::format, path.string() + ": float image has " +
+                                       std::to_string(file_bytes - header_bytes - pixel_bytes) +
+                                       " byte(s) after the pixels");
   ImageF image{header[0], header[1], header[2], {}};
   image.pixels.resize(std::size_t(image.width) * image.height * image.channels);
-  in.read(reinterpret_cast<char*>(image.pixels.data()), static_cast<std::streamsize>(image.pixels.size() * 4));
-  if (in.gcount() != static_cast<std::streamsize>(image.pixels.size() * 4))
+  in.read(reinterpret_cast<char*>(image.pixels.data()), static_cast<std::streamsize>(pixel_bytes));
+  if (in.gcount() != static_cast<std::streamsize>(pixel_bytes))
     throw Error(ErrorKind::format, path.string() + ": float image is truncated");
   return image;
 }

@@ -51,6 +51,10 @@ Image8 read_png(const std::filesystem::path& path) {
   png.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&png, file.data(), file.size()))
     throw Error(ErrorKind::format, path.string() + ": not a readable PNG: " + png.message);
+  // 16-bit files without a gAMA or sRGB chunk (what most tools write) hold display values:
+  // scale them to 8 bits instead of taking them for linear light and gamma-encoding them.
+  // (begin_read sets the flags from the file, so this goes after it.)
+  png.flags |= PNG_IMAGE_FLAG_16BIT_sRGB;
   // Keep gray as gray and colour as RGB(A); everything comes out 8 bits per channel.
   const bool gray = (png.format & PNG_FORMAT_FLAG_COLOR) == 0;
   const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
