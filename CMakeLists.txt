@@ -53,6 +53,7 @@ endif()
 if(DASRAY_COVERAGE)
   target_compile_options(dasray_warnings INTERFACE --coverage)
   target_link_options(dasray_warnings INTERFACE --coverage)
+  target_compile_definitions(dasray_warnings INTERFACE DASRAY_COVERAGE=1)  # guarded_child.cpp flushes its child
 endif()
 
 # One source folder per stage; new files are picked up without editing this list.

@@ -29,6 +29,9 @@ foreach(file ${test_files})
   if(name MATCHES "^serve_" AND NOT DASRAY_BUILD_SERVE)
     continue()  # DASRAY_BUILD_SERVE=OFF: no server to test
   endif()
+  if(name MATCHES "^dicom_" AND NOT DASRAY_WITH_DICOM)
+    continue()  # DASRAY_WITH_DICOM=OFF: no DICOM reader internals to test
+  endif()
   dasray_add_test(${name})
 endforeach()
 
@@ -72,6 +75,10 @@ if(TARGET dasray_mpi)
     DASRAY_MPIEXEC_PREFLAGS="${dasray_mpiexec_preflags}")
   add_dependencies(mpi_render_test dasray_cli dasray_mpi)
   gtest_discover_tests(mpi_render_test DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+endif()
+# The DICOM reader's internals (src/io_medical/dicom_internal.h) include GDCM's headers.
+if(TARGET dicom_wire_test)
+  target_link_libraries(dicom_wire_test PRIVATE gdcmMSFF)
 endif()
 # The crop/clip option parser is the apps' (apps/common/clip_options.h).
 target_link_libraries(ray_clip_test PRIVATE dasray_app_common)

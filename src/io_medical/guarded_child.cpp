@@ -36,9 +36,24 @@
 #include <sanitizer/common_interface_defs.h>
 #endif
 
+// gcov's counters are written by exit(), which the child's _exit skips: in the coverage build
+// the child starts from zero and writes its own before leaving (libgcov's; a weak reference
+// would not pull them out of the static libgcov.a).
+#if defined(DASRAY_COVERAGE)
+extern "C" void __gcov_reset();
+extern "C" void __gcov_dump();
+#endif
+
 namespace dasray::medical {
 
 namespace {
+
+[[noreturn]] void child_exit(int code) {
+#if defined(DASRAY_COVERAGE)
+  __gcov_dump();
+#endif
+  ::_exit(code);
+}
 
 // Memory the child may use beyond what it inherits and the pixels it is asked to decode:
 // GDCM's own structures and one file's encoded bytes (files larger than this get their size
@@ -139,6 +154,9 @@ void on_sanitizer_death() { ::_exit(kSanitizerExit); }
 #endif
 
 [[noreturn]] void child_main(const std::function<void(ChildSink&)>& work, int pipe_fd, int pixel_fd) {
+#if defined(DASRAY_COVERAGE)
+  __gcov_reset();  // the parent counts what ran before the fork
+#endif
   // A failed assert or a crash inside the library must end this process quickly and quietly:
   // default actions, no core file, and no crash handler (libFuzzer's would symbolise a stack
   // and save an artifact for what the parent reports as a refused file).
@@ -161,7 +179,7 @@ void on_sanitizer_death() { ::_exit(kSanitizerExit); }
   try {
     work(sink);
     sink.unmap();
-    ::_exit(0);
+    child_exit(0);
   } catch (const Error& e) {
     error = std::string(1, static_cast<char>(e.kind())) + e.what();
   } catch (const std::bad_alloc&) {
@@ -172,7 +190,7 @@ void on_sanitizer_death() { ::_exit(kSanitizerExit); }
     error = std::string(1, static_cast<char>(ErrorKind::format));
   }
   sink.send(kError, error);
-  ::_exit(0);
+  child_exit(0);
 }
 
 std::string describe_death(int status) {
