@@ -8,6 +8,7 @@
 #include <gdcm-3.0/gdcmAttribute.h>
 #include <gdcm-3.0/gdcmImageChangeTransferSyntax.h>
 #include <gdcm-3.0/gdcmImageWriter.h>
+#include <gdcm-3.0/gdcmWriter.h>
 #include <gtest/gtest.h>
 #include <nifti/nifti1.h>
 
@@ -441,6 +442,128 @@ TEST(Dicom, LooksLikeDicom) {
   EXPECT_TRUE(looks_like_dicom(dir / "x"));
   std::ofstream(dir / "y") << "text";
   EXPECT_FALSE(looks_like_dicom(dir / "y"));
+}
+
+// Series grouping (dicom_scan.cpp): equal slice counts order by UID, a file without a
+// SeriesInstanceUID forms its own series, padding is trimmed and multi-frame files count frames.
+TEST(Dicom, SeriesListingTiesPaddingMissingUidsAndFrameCounts) {
+  const fs::path dir = test::temp_dir();
+  SliceSpec nine;
+  nine.series_uid = "1.2.9";
+  nine.description = "odd";  // padded to "odd " in the file
+  write_series(dir, nine, {0, 1}, {"n1", "n2"});
+  SliceSpec ten = nine;
+  ten.series_uid = "1.2.10";
+  write_series(dir, ten, {0, 1}, {"t1", "t2"});
+  SliceSpec multi = nine;
+  multi.series_uid = "1.2.11.5";  // odd length: padded with NUL
+  multi.frames = 3;
+  multi.sop_class = "1.2.840.10008.5.1.4.1.1.2.1";
+  std::vector<std::uint16_t> pixels;
+  for (std::int64_t k = 0; k < 3; ++k) {
+    const auto p = slice_pixels(multi, k);
+    pixels.insert(pixels.end(), p.begin(), p.end());
+  }
+  write_slice(dir / "m", multi, pixels);
+  SliceSpec no_uid = nine;
+  no_uid.series_uid = "";
+  write_slice(dir / "u", no_uid, slice_pixels(no_uid, 0));
+
+  const auto series = list_dicom_series(dir);
+  ASSERT_EQ(series.size(), 4u);
+  EXPECT_EQ(series[0].uid, "1.2.11.5");  // 3 frames in one file
+  EXPECT_EQ(series[0].slice_count, 3);
+  EXPECT_EQ(series[0].dims, (Dims{4, 3, 3}));
+  EXPECT_EQ(series[1].uid, "1.2.10");  // 2 slices each: "1.2.10" < "1.2.9" as text
+  EXPECT_EQ(series[2].uid, "1.2.9");
+  EXPECT_EQ(series[2].description, "odd");
+  EXPECT_EQ(series[3].uid, "");
+  EXPECT_EQ(series[3].slice_count, 1);
+  // The default read takes the most slices; a tie would take the first listed.
+  EXPECT_EQ(read_dicom(dir).dims(), (Dims{4, 3, 3}));
+  MedicalInfo info;
+  EXPECT_EQ(read_dicom(dir, {.series_uid = "1.2.9"}, &info).dims(), (Dims{4, 3, 2}));
+  EXPECT_EQ(info.series_uid, "1.2.9");
+}
+
+// A DICOM file without Rows and Columns (a structured report) is no image: skipped in a
+// folder, and alone it is "no DICOM image found".
+TEST(Dicom, FilesWithoutPixelsAreNotImages) {
+  const fs::path dir = test::temp_dir();
+  gdcm::Writer writer;
+  gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+  const auto put = [&](const gdcm::Tag& tag, std::string value, gdcm::VR vr) {
+    gdcm::DataElement de(tag);
+    de.SetVR(vr);
+    if (value.size() % 2) value += (vr == gdcm::VR::UI ? '\0' : ' ');
+    de.SetByteValue(value.data(), static_cast<uint32_t>(value.size()));
+    ds.Replace(de);
+  };
+  put(gdcm::Tag(0x0008, 0x0016), "1.2.840.10008.5.1.4.1.1.88.11", gdcm::VR::UI);  // Basic Text SR
+  put(gdcm::Tag(0x0008, 0x0018), "1.2.3.4.5.6", gdcm::VR::UI);
+  put(gdcm::Tag(0x0008, 0x0060), "SR", gdcm::VR::CS);
+  put(gdcm::Tag(0x0020, 0x000e), "1.2.3.4.7", gdcm::VR::UI);
+  writer.GetFile().GetHeader().SetDataSetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  writer.SetFileName((dir / "report.dcm").c_str());
+  ASSERT_TRUE(writer.Write());
+  ASSERT_TRUE(looks_like_dicom(dir / "report.dcm"));
+  EXPECT_EQ(error_of([&] { list_dicom_series(dir / "report.dcm"); }),
+            (dir / "report.dcm").string() + ": no DICOM image found (1 file(s) looked at)");
+
+  SliceSpec s;
+  write_slice(dir / "image.dcm", s, slice_pixels(s, 0));
+  const auto series = list_dicom_series(dir);
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].slice_count, 1);
+  EXPECT_EQ(read_dicom(dir).dims(), (Dims{4, 3, 1}));
+}
+
+// GDCM asserts SamplesPerPixel <= 4 when decoding; the scan refuses more, naming the file.
+TEST(Dicom, SamplesPerPixelAboveFourIsRefusedByTheScan) {
+  const fs::path dir = test::temp_dir();
+  SliceSpec s;
+  write_slice(dir / "s.dcm", s, slice_pixels(s, 0));
+  std::string bytes;
+  {
+    std::ifstream in(dir / "s.dcm", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string samples("\x28\x00\x02\x00US\x02\x00\x01\x00", 10);  // (0028,0002) US 1
+  const std::size_t at = bytes.find(samples);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 8] = 5;
+  std::ofstream(dir / "s.dcm", std::ios::binary) << bytes;
+  const std::string expected =
+      (dir / "s.dcm").string() + ": SamplesPerPixel (0028,0002) is 5, expected 1 (grey) or 3 (colour)";
+  EXPECT_EQ(error_of([&] { list_dicom_series(dir); }), expected);
+  EXPECT_EQ(error_of([&] { read_dicom(dir); }), expected);
+}
+
+// A file without the DICM preamble whose lengths run past its end is not DICOM for us: left
+// out of the folder rather than refusing it (one with the preamble refuses the read).
+TEST(Dicom, ALengthBrokenFileWithoutPreambleIsLeftOut) {
+  const fs::path dir = test::temp_dir();
+  SliceSpec s;
+  write_slice(dir / "good.dcm", s, slice_pixels(s, 0));
+  // Implicit-VR-looking bytes: tag (0010,0010), length 0x7fffffff, then almost nothing.
+  std::ofstream(dir / "junk", std::ios::binary) << std::string("\x10\x00\x10\x00\xff\xff\xff\x7f" "abcd", 12);
+  EXPECT_EQ(list_dicom_series(dir).size(), 1u);
+  EXPECT_EQ(read_dicom(dir).dims(), (Dims{4, 3, 1}));
+}
+
+TEST(Dicom, LooksLikeDicomOnlyAtTheTopLevelAndNeedsTheWholePreamble) {
+  const fs::path dir = test::temp_dir();
+  EXPECT_FALSE(looks_like_dicom(dir));                // empty folder
+  EXPECT_FALSE(looks_like_dicom(dir / "missing"));    // nothing there
+  fs::create_directories(dir / "sub");
+  SliceSpec s;
+  write_slice(dir / "sub" / "x", s, slice_pixels(s, 0));
+  EXPECT_FALSE(looks_like_dicom(dir));  // only a subfolder holds DICOM
+  EXPECT_TRUE(looks_like_dicom(dir / "sub"));
+  std::ofstream(dir / "short", std::ios::binary) << std::string(128, '\0') + "DIC";
+  EXPECT_FALSE(looks_like_dicom(dir / "short"));
+  // The reader itself searches folders recursively.
+  EXPECT_EQ(list_dicom_series(dir).size(), 1u);
 }
 
 // ---------------------------------------------------------------- DICOM, real series
