@@ -59,6 +59,11 @@ void expect_near(Vec3 a, Vec3 b, double tolerance = 1e-4) {
   EXPECT_NEAR(a.z, b.z, tolerance);
 }
 
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 // ---------------------------------------------------------------- DICOM, written with GDCM
 
 struct SliceSpec {
@@ -416,11 +421,7 @@ TEST(Dicom, ElementLengthPastTheEndOfTheFileIsRefused) {
   SliceSpec s;
   s.description = "forged";
   write_slice(dir / "slice.dcm", s, slice_pixels(s, 0));
-  std::string bytes;
-  {
-    std::ifstream in(dir / "slice.dcm", std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes = file_bytes(dir / "slice.dcm");
   // SeriesDescription (0008,103e), explicit VR LO: tag, "LO", a 2-byte length.
   const std::size_t at = bytes.find(std::string("\x08\x00\x3e\x10LO", 6));
   ASSERT_NE(at, std::string::npos);
@@ -523,11 +524,7 @@ TEST(Dicom, SamplesPerPixelAboveFourIsRefusedByTheScan) {
   const fs::path dir = test::temp_dir();
   SliceSpec s;
   write_slice(dir / "s.dcm", s, slice_pixels(s, 0));
-  std::string bytes;
-  {
-    std::ifstream in(dir / "s.dcm", std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes = file_bytes(dir / "s.dcm");
   const std::string samples("\x28\x00\x02\x00US\x02\x00\x01\x00", 10);  // (0028,0002) US 1
   const std::size_t at = bytes.find(samples);
   ASSERT_NE(at, std::string::npos);
