@@ -80,8 +80,9 @@ endif()
 if(TARGET dicom_wire_test)
   target_link_libraries(dicom_wire_test PRIVATE gdcmMSFF)
 endif()
-# The crop/clip option parser is the apps' (apps/common/clip_options.h).
+# The crop/clip option parser and the metric names are the apps' (apps/common).
 target_link_libraries(ray_clip_test PRIVATE dasray_app_common)
+target_link_libraries(metric_names_test PRIVATE dasray_app_common)
 
 # Two programs built on the library as an embedder would (tests/consumer): find_package of an
 # installed tree, and add_subdirectory of the source without GDCM, NIfTI or the server. The second
