@@ -2,6 +2,7 @@
 // the float dump's layout and its refusals, and PNG round trips for every channel count, the
 // colour types other tools write (16-bit, palette, gray + alpha) and corrupt or truncated files.
 #include <png.h>
+#include <zlib.h>
 
 #include <gtest/gtest.h>
 
@@ -239,6 +240,24 @@ TEST(Png, ReadRefusesMissingForeignCorruptAndTruncatedFilesWithOneLine) {
   std::string flipped = good;
   flipped[good.find("IDAT") + 10] ^= 0x55;  // pixel data changed: its CRC no longer matches
   refuse(flipped, ErrorKind::format, "corrupt PNG");
+}
+
+// A header that claims more pixels than the file can hold (100000 x 100000 in 140
+// bytes) is refused before the 30 GB buffer it asks for is allocated.
+TEST(Png, AHeaderClaimingMorePixelsThanTheFileCanHoldIsRefused) {
+  const fs::path dir = test::temp_dir();
+  write_png(dir / "small.png", counting_image(16, 16, 3));
+  std::string bytes = test::read_file(dir / "small.png");
+  ASSERT_EQ(bytes.substr(12, 4), "IHDR");
+  for (int at : {16, 20}) {  // width, height: big-endian 100000
+    const std::uint32_t v = 100000;
+    for (int b = 0; b < 4; ++b) bytes[at + b] = static_cast<char>((v >> (24 - 8 * b)) & 0xff);
+  }
+  const uLong crc = crc32(0, reinterpret_cast<const Bytef*>(bytes.data() + 12), 17);  // type + data
+  for (int b = 0; b < 4; ++b) bytes[29 + b] = static_cast<char>((crc >> (24 - 8 * b)) & 0xff);
+  test::write_file(dir / "huge.png", bytes);
+  expect_one_line(error_from([&] { read_png(dir / "huge.png"); }), ErrorKind::format,
+                  "declares 100000 x 100000 pixels, more than its " + std::to_string(bytes.size()) + " bytes can hold");
 }
 
 }  // namespace

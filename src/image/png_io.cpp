@@ -1,7 +1,9 @@
 // PNG files through libpng's simplified API (png_image), which handles every colour type.
 #include <png.h>
 
+#include <cstdint>
 #include <cstring>
+#include <string>
 #include <fstream>
 
 #include "dasray/atomic_file.h"
@@ -51,6 +53,15 @@ Image8 read_png(const std::filesystem::path& path) {
   png.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&png, file.data(), file.size()))
     throw Error(ErrorKind::format, path.string() + ": not a readable PNG: " + png.message);
+  // A header may claim gigapixels in a few bytes. Deflate packs at most 1032 bytes into one and a
+  // pixel takes at least one bit, so refuse more pixels than that before allocating for them.
+  const std::uint64_t pixel_count = std::uint64_t(png.width) * png.height;
+  if (pixel_count / 8 > (std::uint64_t(file.size()) + 64) * 1032) {
+    png_image_free(&png);
+    throw Error(ErrorKind::format, path.string() + ": declares " + std::to_string(png.width) + " x " +
+                                       std::to_string(png.height) + " pixels, more than its " +
+                                       std::to_string(file.size()) + " bytes can hold");
+  }
   // 16-bit files without a gAMA or sRGB chunk (what most tools write) hold display values:
   // scale them to 8 bits instead of taking them for linear light and gamma-encoding them.
   // (begin_read sets the flags from the file, so this goes after it.)
