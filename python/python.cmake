@@ -40,6 +40,7 @@ if(DASRAY_BUILD_TESTS)
   # or optional packages are missing, with a message.
   add_test(NAME python_pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
-  set_tests_properties(python_pytest PROPERTIES TIMEOUT 600
+  # RUN_SERIAL: test_threads times Ctrl-C's latency, which a test running beside it would stretch.
+  set_tests_properties(python_pytest PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;DASRAY_CLI=$<TARGET_FILE:dasray_cli>;DASRAY_SHARED_DATA=${DASRAY_SHARED_DATA};DASRAY_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

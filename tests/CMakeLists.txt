@@ -74,7 +74,13 @@ if(TARGET dasray_mpi)
     DASRAY_MPIEXEC_NUMPROC_FLAG="${MPIEXEC_NUMPROC_FLAG}"
     DASRAY_MPIEXEC_PREFLAGS="${dasray_mpiexec_preflags}")
   add_dependencies(mpi_render_test dasray_cli dasray_mpi)
-  gtest_discover_tests(mpi_render_test DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+  # Under ASan, Open MPI's own allocations (libopen-pal, and MCA plugins already unloaded by
+  # MPI_Finalize, so no suppression can name them) are reported as leaks at exit in every rank:
+  # leak checking is off for these tests only; ASan's memory-error checks and UBSan stay on.
+  if(DASRAY_SANITIZE)
+    set(dasray_mpi_test_env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
+  endif()
+  gtest_discover_tests(mpi_render_test DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 600 ${dasray_mpi_test_env})
 endif()
 # The DICOM reader's internals (src/io_medical/dicom_internal.h) include GDCM's headers.
 if(TARGET dicom_wire_test)

@@ -75,6 +75,9 @@ void validate(const RenderParams& p) {
   if (!(d.tolerance > 0 && d.tolerance <= 1)) bad("DAS tolerance " + std::to_string(d.tolerance) + ": expected (0, 1]");
   if (d.step_gradient == Filter::cubic) bad("DAS step gradient: nearest or trilinear (the gradient table's lookups)");
   if (p.filter == Filter::cubic && p.brick) throw Error(ErrorKind::unsupported, "--filter cubic: not in brick (sort-last) renders");
+  // The bounded rule's block bounds hold for the trilinear field; the spline can overshoot them.
+  if (p.filter == Filter::cubic && (p.mode == RenderMode::das || p.mode == RenderMode::das_iso) && d.rule == DasRule::bounded)
+    throw Error(ErrorKind::unsupported, "--filter cubic: not with --das-rule bounded (its bounds are the trilinear field's)");
 }
 
 // The preprocessing stage of the baseline: classification table and ray-space constants.
