@@ -21,7 +21,7 @@ from . import _dasray
 from ._dasray import Rendering, TransferFunction, Volume, compare, metric_names, metrics, phantom
 
 __all__ = ["Volume", "Rendering", "TransferFunction", "read", "render", "phantom", "compare", "metrics",
-           "metric_names", "render_options", "views"]
+           "metric_names", "render_options", "views", "reslice", "Slice"]
 
 # The six radiological views of `dasray render --view`.
 views = ("anterior", "posterior", "left", "right", "superior", "inferior")
@@ -141,6 +141,46 @@ def render(volume, tf=None, labels=None, label_colors=None, labels_only=False, l
     colors = None if label_colors is None else _os.fspath(label_colors)
     return _dasray._render(volume, _arguments(options, _FLAGS), tf_object, labels, colors, bool(labels_only),
                            float(label_smoothing))
+
+
+class Slice:
+    """A slice (MPR) or thick slab of a volume, as `dasray slice` samples it.
+
+    values: float32 [rows, columns], the scan's units (HU for CT), NaN outside the volume;
+    row 0 is the image top. position_mm: where the plane sits along its axis (S for axial, P
+    for coronal, L for sagittal, the normal for oblique). pixel_mm: the square pixel's size.
+    origin, right, down, normal: pixel (0, 0)'s world position and the image axes, LPS mm.
+    """
+
+    def __init__(self, fields):
+        self.__dict__.update(fields)
+
+    def grey(self, window, level):
+        """uint8 [rows, columns]: clamp((v - (level - window/2)) / window, 0, 1) * 255, NaN -> 0,
+        the pixels of `dasray slice --window W --level L`'s PNG."""
+        return _dasray._window_level(self.values, float(window), float(level))
+
+    def __repr__(self):
+        rows, columns = self.values.shape
+        return (f"<dasray.Slice {columns}x{rows} at {self.position_mm:.2f} mm, {self.pixel_mm:.3f} mm pixels, "
+                f"{self.slab_planes} plane{'s' if self.slab_planes != 1 else ''}>")
+
+
+def reslice(volume, plane="axial", position=None, index=None, normal=None, pixel=0.0, slab=0.0, slab_mode="mip",
+            filter="trilinear"):
+    """A Slice of `volume` (a Volume, or a 3-D [z, y, x] array) in patient orientation with the
+    radiological conventions of `dasray slice`: axial seen from the feet and coronal from the
+    front (the patient's right on the image left), sagittal from the patient's left.
+
+    plane: "axial", "coronal", "sagittal" or "oblique" (with normal=(nx, ny, nz) in LPS);
+    position: mm along the plane's axis, or index: the voxel plane K along the volume axis
+    nearest the normal (default: the volume's centre); pixel: mm (0: the finest in-plane
+    spacing); slab: mm of a thick slab projected with slab_mode "mip", "minip" or "mean";
+    filter: "trilinear" or "nearest". Raises ValueError with the CLI's message for bad values.
+    """
+    if not isinstance(volume, Volume):
+        volume = Volume(_np.asanyarray(volume))
+    return Slice(_dasray._reslice(volume, plane, position, index, normal, float(pixel), float(slab), slab_mode, filter))
 
 
 # --- Pythonic extras on the compiled classes -------------------------------------------------

@@ -10,5 +10,6 @@ void bind_errors(py::module_& m);   // errors.cpp: dasray::Error / CLI11 errors 
 void bind_volume(py::module_& m);   // volume_binding.cpp: Volume, read, phantom
 void bind_render(py::module_& m);   // render_binding.cpp: render with the GIL released
 void bind_library(py::module_& m);  // library_binding.cpp: transfer functions, metrics
+void bind_slice(py::module_& m);    // slice_binding.cpp: slices (MPR) and thick slabs
 
 }  // namespace dasray::python

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_dasray, m) {
   dasray::python::bind_volume(m);
   dasray::python::bind_render(m);
   dasray::python::bind_library(m);
+  dasray::python::bind_slice(m);
 }
