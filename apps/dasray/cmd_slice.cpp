@@ -12,6 +12,7 @@
 #include "dasray/error.h"
 #include "dasray/names.h"
 #include "dasray/reslice.h"
+#include "dasray/slice_stats.h"
 #include "render_settings.h"
 #include "volume_source.h"
 
@@ -34,14 +35,10 @@ struct SliceOptions {
   LabelOptions labels;  // --labels: an overlay with outlines
 };
 
-// --window/--level, else the file's own window (DICOM, .inv3), else a soft-tissue window for
-// Hounsfield data, else the volume's full range.
+// --window/--level, else the rule the viewer's slice panes share (dasray/slice_stats.h).
 WindowLevel choose_window(const SliceOptions& o, const Volume& v, const MedicalInfo& info) {
   if (o.window > 0) return {o.level, o.window};
-  if (info.default_window && info.default_window->width > 0) return *info.default_window;
-  if (v.value_min() <= -900 && v.value_max() >= 300) return {40, 400};
-  const double width = v.value_max() > v.value_min() ? v.value_max() - v.value_min() : 1.0;
-  return {v.value_min() + width / 2, width};
+  return default_slice_window(v, &info);
 }
 
 int run_slice(const SliceOptions& o) {
