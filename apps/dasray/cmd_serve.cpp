@@ -21,6 +21,7 @@ struct ServeOptions {
   unsigned short port = 8080;
   std::vector<std::string> allowed_hosts;
   serve::ViewRequest view;  // the page's starting mode and DAS steps (sent by /api/info)
+  std::string labels, label_colors;  // a label map shown over the slices and as 3D surfaces
 };
 
 int run_serve(const ServeOptions& o) {
@@ -39,12 +40,17 @@ int run_serve(const ServeOptions& o) {
   serve::ServerContext ctx(options);
   if (!o.source.input.empty() || !o.source.phantom.empty()) {
     const auto start = std::chrono::steady_clock::now();
-    Volume volume = o.source.load();
+    MedicalInfo info;
+    Volume volume = o.source.load(&info);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    auto scan = serve::prepare_scan(std::move(volume), o.source.describe(), ctx.store().next_id(), ms);
+    serve::ScanExtras extras{&info, nullptr};
+    if (!o.labels.empty()) extras.labels = serve::load_scan_labels(o.labels, o.label_colors, volume);
+    auto scan = serve::prepare_scan(std::move(volume), o.source.describe(), ctx.store().next_id(), ms, extras);
     std::fprintf(stderr, "dasray serve: %s loaded in %.0f ms, prepared in %.0f ms\n", scan->name.c_str(),
                  scan->load_ms, scan->preprocess_ms);
     ctx.store().set(std::move(scan));
+  } else if (!o.labels.empty()) {
+    throw Error(ErrorKind::argument, "--labels needs the scan they belong to (FILE, DIR or --phantom NAME)");
   } else if (!options.root) {
     throw Error(ErrorKind::argument, "give a scan (FILE, DIR or --phantom NAME), or --root DIR to pick one in the page");
   }
@@ -74,6 +80,12 @@ void add_serve_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(serve::kMinDasStep, serve::kMaxDasStep));
   cmd->add_option("--distance", o->view.distance, "The page's starting depth weighting")
       ->check(CLI::IsMember(distance_function_names()));
+  cmd->add_option("--labels", o->labels,
+                  "Label map (integer NIfTI/NRRD/MHD) shown over the slices and as surfaces in 3D (fixed mode)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--label-colors", o->label_colors,
+                  "Label colours: ITK-SNAP label description or Slicer .ctbl/.txt table")
+      ->check(CLI::ExistingFile);
   cmd->callback([o, &action] { action = [o] { return run_serve(*o); }; });
 }
 

@@ -38,7 +38,7 @@ void append_bytes(png_structp png, png_bytep data, png_size_t length) {
 }  // namespace
 
 std::vector<std::uint8_t> encode_png_fast(const Image8& rgb) {
-  if (rgb.channels != 3) throw Error(ErrorKind::argument, "PNG frames are RGB");
+  if (rgb.channels != 3 && rgb.channels != 1) throw Error(ErrorKind::argument, "PNG frames are RGB or grey");
   std::vector<std::uint8_t> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -53,11 +53,11 @@ std::vector<std::uint8_t> encode_png_fast(const Image8& rgb) {
   png_set_write_fn(png, &out, append_bytes, nullptr);
   png_set_compression_level(png, 1);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_IHDR(png, info, rgb.width, rgb.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, rgb.width, rgb.height, 8, rgb.channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);
   for (int y = 0; y < rgb.height; ++y)
-    png_write_row(png, const_cast<png_bytep>(&rgb.pixels[std::size_t(y) * rgb.width * 3]));
+    png_write_row(png, const_cast<png_bytep>(&rgb.pixels[std::size_t(y) * rgb.width * rgb.channels]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return out;

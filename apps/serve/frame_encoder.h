@@ -9,7 +9,7 @@
 
 namespace dasray::serve {
 
-// 8-bit RGB in, encoded bytes out; throw Error(io) when the library fails.
+// 8-bit RGB in (PNG: or grey), encoded bytes out; throw Error(io) when the library fails.
 std::vector<std::uint8_t> encode_jpeg(const Image8& rgb, int quality = 85);
 std::vector<std::uint8_t> encode_png_fast(const Image8& rgb);
 

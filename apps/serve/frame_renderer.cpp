@@ -7,6 +7,32 @@
 #include "frame_encoder.h"
 
 namespace dasray::serve {
+namespace {
+
+nlohmann::json vec(Vec3 v) { return {v.x, v.y, v.z}; }
+
+// How the page maps a world point (LPS mm) to a canvas pixel of this frame, to draw the slice
+// planes' outlines over it: with v = p - eye, a = dot(v, right) / dot(v, forward) (perspective)
+// or dot(v, right) (orthographic), likewise b with up, and pixel x = (a - a0) / da (its
+// centre at x + 0.5), y = (b - b0) / db. Taken from the camera's own rays, so it matches them.
+nlohmann::json projection(const CameraParams& params, const Volume& volume, int width, int height) {
+  const Camera cam = Camera::fit(params, volume, width, height);
+  const auto coords = [&](const Ray& ray) {
+    if (params.orthographic) {
+      const Vec3 v = ray.origin - cam.eye();
+      return std::pair{dot(v, cam.right()), dot(v, cam.up())};
+    }
+    const double z = dot(ray.direction, cam.forward());
+    return std::pair{dot(ray.direction, cam.right()) / z, dot(ray.direction, cam.up()) / z};
+  };
+  const auto [a0, b0] = coords(cam.ray(0, 0));
+  const auto [a1, b1] = coords(cam.ray(width - 1, height - 1));
+  return {{"eye", vec(cam.eye())}, {"forward", vec(cam.forward())}, {"right", vec(cam.right())}, {"up", vec(cam.up())},
+          {"ortho", params.orthographic}, {"a0", a0}, {"da", (a1 - a0) / (width - 1)}, {"b0", b0},
+          {"db", (b1 - b0) / (height - 1)}};
+}
+
+}  // namespace
 
 std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms) {
@@ -16,6 +42,12 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   p.height = reduced_side(view.height, divisor);
   p.cancel = &cancel;
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
+  // The label surfaces are drawn in the fixed mode (the renderer's rule, render.h).
+  std::shared_ptr<const LabelScene> scene;
+  if (scan.labels && view.labels.show && p.mode == RenderMode::fixed) {
+    scene = scan.labels->scene_for(label_colors_for(scan.labels->colors, view.labels));
+    p.labels = scene.get();
+  }
   const RenderResult r = render(scan.volume, tf, p, &scan.gradients, &scan.cells);
   if (r.stats.cancelled) return std::nullopt;
   if (view.moving) scale.record(r.stats.times.total_ms);
@@ -36,7 +68,10 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   info.stats = r.stats;
   info.encode_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - encode_start).count();
-  return pack_frame(frame_header(info), bytes);
+  nlohmann::json header = frame_header(info);
+  header["projection"] = projection(p.camera, scan.volume, view.width, view.height);
+  header["labels"] = p.labels != nullptr;
+  return pack_frame(header, bytes);
 }
 
 }  // namespace dasray::serve

@@ -16,6 +16,7 @@
 #include "frame_renderer.h"
 #include "http_routes.h"
 #include "protocol.h"
+#include "slice_renderer.h"
 
 namespace dasray::serve {
 namespace {
@@ -31,8 +32,10 @@ using Clock = std::chrono::steady_clock;
 // frames back. At most one frame waits to be written: a newer one replaces it.
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& socket, ServerContext& ctx) : ws_(std::move(socket)), ctx_(ctx), id_(ctx.next_client()) {}
-  ~WsSession() { ctx_.queue().forget(id_); }
+  WsSession(tcp::socket&& socket, ServerContext& ctx) : ws_(std::move(socket)), ctx_(ctx), id_(ctx.next_client()) {
+    for (ClientId& id : slice_ids_) id = ctx.next_client();
+  }
+  ~WsSession() { forget_all(); }
 
   void run(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -46,6 +49,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   struct Outgoing {
     std::shared_ptr<const std::string> data;
     bool binary;
+    std::string kind;  // binary: "frame" or the slice's plane; a newer one of the same kind replaces it
   };
 
   void read() {
@@ -54,7 +58,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void on_read(beast::error_code ec) {
     if (ec) {  // closed, reset, or a message over the size limit: drop the client
-      ctx_.queue().forget(id_);
+      forget_all();
       return;
     }
     const std::string text = beast::buffers_to_string(buffer_.data());
@@ -70,6 +74,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (m.type == "open") {
         ctx_.open(m.open.path);
         send(nlohmann::json{{"type", "opening"}, {"path", m.open.path}}.dump(), false);
+        return;
+      }
+      if (m.type == "slice" || m.type == "roi") {
+        seq = m.slice.seq;
+        queue_slice(m.slice, m.type == "roi");
         return;
       }
       seq = m.view.seq;
@@ -105,20 +114,59 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
+  void forget_all() {
+    ctx_.queue().forget(id_);
+    for (ClientId id : slice_ids_) ctx_.slice_queue().forget(id);
+  }
+
+  // Each pane (and the ROI) has its own latest-wins slot on the slice worker, so scrolling one
+  // pane never drops another pane's update.
+  ClientId slice_slot(const SliceRequest& r, bool roi) const {
+    if (roi) return slice_ids_[3];
+    return slice_ids_[r.plane == "axial" ? 0 : r.plane == "coronal" ? 1 : 2];
+  }
+
+  void queue_slice(const SliceRequest& request, bool roi) {
+    const auto received = Clock::now();
+    std::weak_ptr<WsSession> weak = weak_from_this();
+    ctx_.slice_queue().submit(slice_slot(request, roi), [this_ctx = &ctx_, weak, request, roi,
+                                                          received](const std::atomic<bool>&) {
+      if (weak.expired()) return;
+      const auto scan = this_ctx->store().current();
+      if (!scan) return;
+      const double queue_ms = std::chrono::duration<double, std::milli>(Clock::now() - received).count();
+      std::string message;
+      bool binary = !roi;
+      try {
+        message = roi ? roi_reply(*scan, request).dump() : render_slice(*scan, request, queue_ms);
+      } catch (const Error& e) {
+        message = error_message(request.seq, e.what());
+        binary = false;
+      }
+      if (auto self = weak.lock()) {
+        auto data = std::make_shared<const std::string>(std::move(message));
+        net::post(self->ws_.get_executor(),
+                  [self, data, binary, kind = request.plane] { self->send_shared(data, binary, kind); });
+      }
+    });
+  }
+
   void send(std::string text, bool binary) { send_shared(std::make_shared<const std::string>(std::move(text)), binary); }
 
-  void send_shared(std::shared_ptr<const std::string> data, bool binary) {
-    // The message being written is queue_.front(); replace a waiting frame, never that one.
+  // `kind`: which pane a binary message is for ("frame" for 3D, else the slice's plane).
+  void send_shared(std::shared_ptr<const std::string> data, bool binary, const std::string& kind = "frame") {
+    // The message being written is queue_.front(); replace a waiting frame of the same pane,
+    // never that one.
     if (binary) {
       for (std::size_t i = writing_ ? 1 : 0; i < queue_.size(); ++i)
-        if (queue_[i].binary) {
+        if (queue_[i].binary && queue_[i].kind == kind) {
           queue_[i].data = std::move(data);
           return;
         }
     } else if (queue_.size() > 32) {
       return;  // a client that never reads: stop queueing error texts for it
     }
-    queue_.push_back({std::move(data), binary});
+    queue_.push_back({std::move(data), binary, kind});
     if (!writing_) write();
   }
 
@@ -132,7 +180,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void on_write(beast::error_code ec) {
     writing_ = false;
     if (ec) {
-      ctx_.queue().forget(id_);
+      forget_all();
       queue_.clear();
       return;
     }
@@ -144,6 +192,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   beast::flat_buffer buffer_;
   ServerContext& ctx_;
   ClientId id_;
+  ClientId slice_ids_[4] = {};  // axial, coronal, sagittal, roi
   std::shared_ptr<ResolutionGovernor> scale_ = std::make_shared<ResolutionGovernor>(make_moving_governor());
   std::deque<Outgoing> queue_;
   bool writing_ = false;

@@ -8,6 +8,7 @@
 //    "tf":[[value, r, g, b, opacity], ...], "iso":T|null, "d1":..., "d2":..., "step":...,
 //    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
 //   {"type":"open", "path":"relative/to/root"}
+//   {"type":"slice", ...} and {"type":"roi", ...}: the slice panes (slice_protocol.h)
 // Every field but "type" has a default; unknown fields are ignored. Sizes are clamped to
 // [kMinSide, kMaxSide]; wrong types, unknown modes or presets, bad numbers -> Error(argument).
 //
@@ -24,6 +25,7 @@
 #include "dasray/view_presets.h"
 #include "dasray/transfer_function.h"
 #include "dasray/volume.h"
+#include "slice_protocol.h"
 
 namespace dasray::serve {
 
@@ -52,6 +54,7 @@ struct ViewRequest {
   std::string distance = "none";                   // a name of kDistanceFunctionNames
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;
+  LabelView labels;  // the label map's surfaces (fixed mode), when the server has one
 };
 
 struct OpenRequest {
@@ -59,9 +62,10 @@ struct OpenRequest {
 };
 
 struct ClientMessage {
-  std::string type;  // "view" or "open"
+  std::string type;  // "view", "open", "slice" or "roi"
   ViewRequest view;
   OpenRequest open;
+  SliceRequest slice;  // "slice" and "roi"
 };
 
 // Parses one message; a field the message leaves out takes its value from `defaults` (the

@@ -40,6 +40,8 @@ class ServerContext {
   const ServerOptions& options() const { return options_; }
   ScanStore& store() { return store_; }
   RenderQueue& queue() { return queue_; }
+  // The slice panes' worker: a slice never waits behind a 3D render (a scroll stays fast).
+  RenderQueue& slice_queue() { return slice_queue_; }
   ClientId next_client() { return ++last_client_; }
 
   // Starts loading `relative` (under --root) on the loader thread; throws Error(argument) when
@@ -47,12 +49,15 @@ class ServerContext {
   void open(const std::string& relative);
   // {"loading": path or null, "load_error": message or null}
   nlohmann::json load_state() const;
-  void stop() { queue_.stop(); }
+  void stop() {
+    queue_.stop();
+    slice_queue_.stop();
+  }
 
  private:
   ServerOptions options_;
   ScanStore store_;
-  RenderQueue queue_;
+  RenderQueue queue_, slice_queue_;
   std::atomic<ClientId> last_client_{0};
   mutable std::mutex load_mutex_;
   std::string loading_, load_error_;
