@@ -8,11 +8,10 @@
 // pointer-up, and the quality of moving frames: the page keeps a few moving frames as painted
 // (upscaled by the canvas) and PSNR (RGB) and SSIM (luma, 8x8 blocks) are computed against the
 // still frame of the same camera. Needs `npm ci` in tests/e2e (playwright-core) and chromium.
-import { spawn } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { endSession, startSession } from './serve_session.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const argv = process.argv.slice(2);
@@ -23,19 +22,10 @@ const dasray = arg('--dasray', path.join(here, '..', 'build', 'release', 'dasray
 const seconds = Number(arg('--seconds', 5));
 const mode = arg('--mode', 'das');
 if (!scan) throw new Error('no scan: pass --scan FILE (Debian invesalius-examples has Cranium.inv3)');
-const require = createRequire(path.join(here, '..', 'tests', 'e2e', 'package.json'));
-const { chromium } = require('playwright-core');
-
-const server = spawn(dasray, ['serve', scan, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve, reject) => {
-  let out = '';
-  server.stdout.on('data', (d) => { out += d; const m = out.match(/(http:\/\/\S+)/); if (m) resolve(m[1]); });
-  server.on('exit', (c) => reject(new Error(`server exited ${c}`)));
-});
-const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update'] });
+const session = await startSession(dasray, [scan]);
+const { url, browser } = session;
 const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
-await page.goto(`${url}#mode=${mode}`);
+await page.goto(`${url}#mode=${mode}&layout=3d`);
 const stillAfter = (s) => page.waitForFunction((x) => window.dasray.painted.seq > x && !window.dasray.painted.moving, s,
   { timeout: 120000 });
 console.error(`serving ${url}; waiting for the first still frame`);
@@ -117,5 +107,4 @@ const report = {
   quality_vs_still: quality.map((q) => ({ psnr_db: Number(f1(q.psnr)), ssim: Number(q.ssim.toFixed(4)) })),
 };
 console.log(JSON.stringify(report, null, 2));
-await browser.close();
-server.kill('SIGTERM');
+await endSession(session);

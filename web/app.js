@@ -3,9 +3,13 @@
 // requests are "moving" (the server renders at reduced resolution, JPEG); on release a still
 // request follows at once (full resolution, lossless PNG). One request is in flight at a time
 // and input is coalesced into the next, so a slow frame never queues up stale ones.
-import { VIEWS, defaultState, parseHash, setServerInfo, toHash, viewMessage } from './view_state.js';
+import { LAYOUTS, VIEWS, defaultState, parseHash, setServerInfo, toHash, viewMessage } from './view_state.js';
 import { drawOrientation } from './orientation.js';
 import { createTfEditor, remapPoints, setTfPointLimit } from './tf_editor.js';
+import { PLANES, centreVoxelWorld } from './slice_geometry.js';
+import { createSlicePane } from './slice_pane.js';
+import { drawPlaneOutlines } from './plane_outlines.js';
+import { fillLabelPanel } from './labels_panel.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
@@ -30,8 +34,20 @@ let lastHeader = null;
 const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 }, frames: [], errors: [],
   captureNext: false, captures: [],
   show(s) { state = structuredClone(s); request(false); },
-  get state() { return state; }, get seq() { return seq; } };
+  get state() { return state; }, get seq() { return seq; }, get header() { return lastHeader; } };
 window.dasray = probe;
+
+// The slice panes share the socket, the sequence numbers and the state with the 3D view.
+const sliceApp = {
+  get state() { return state; },
+  nextSeq: () => ++seq,
+  send: (m) => { if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify(m)); },
+  changed: (what, moving, plane) => sliceChanged(what, moving, plane),
+};
+const panes = {};
+for (const plane of Object.keys(PLANES))
+  panes[plane] = createSlicePane(plane, document.querySelector(`.pane[data-pane="${plane}"]`), sliceApp);
+probe.panes = panes;
 
 // Editing the transfer function makes it custom: while a point is dragged the requests are
 // moving (progressive), and its release sends the still one.
@@ -49,7 +65,12 @@ function connect() {
   const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
   socket = new WebSocket(url);
   socket.binaryType = 'arraybuffer';
-  socket.onopen = () => { inFlight = null; request(false); };
+  socket.onopen = () => {
+    inFlight = null;
+    for (const p of Object.values(panes)) p.inFlight = null;
+    request(false);
+    requestSlices();
+  };
   socket.onclose = () => { message('disconnected; retrying…'); setTimeout(connect, 1000); };
   socket.onmessage = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data));
 }
@@ -58,7 +79,15 @@ function onText(m) {
   if (m.type === 'error') {
     probe.errors.push(m);
     message(m.message);
+    roiAsked = false;
     if (inFlight && m.seq === inFlight.seq) landed();
+    for (const p of Object.values(panes)) p.landed(m.seq);
+  } else if (m.type === 'roi') {
+    roiAsked = false;
+    const p = panes[m.plane];
+    p.roi = m;
+    probe.roi = m;
+    p.draw();
   } else if (m.type === 'opening') {
     message(`loading ${m.path}…`);
   }
@@ -68,6 +97,15 @@ async function onFrame(buffer) {
   const view = new DataView(buffer);
   const n = view.getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
+  if (header.type === 'slice') {
+    const pane = panes[header.plane];
+    await pane.onSlice(header, new Uint8Array(buffer, 4 + n));
+    // The ROI reads the slice it is drawn on: ask again when that slice moved (or on load).
+    if (state.roi && state.roi.plane === header.plane && (!pane.roi || pane.roi.position_mm !== header.position_mm) &&
+        !roiAsked) sendRoi();
+    drawOutlines();
+    return;
+  }
   const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
@@ -91,6 +129,7 @@ async function onFrame(buffer) {
     if (!header.moving) lastStill = { blob, seq: header.seq };
     lastHeader = header;
     showStats();
+    drawOutlines();
   }
   bitmap.close();
   if (request) landed();
@@ -115,6 +154,7 @@ function landed() {
 // wish wins over a moving one and is sent at once: the server cancels the moving render).
 function request(moving, inputAt = performance.now()) {
   if (!socket || socket.readyState !== WebSocket.OPEN) return;
+  if (!canvas.clientWidth) return;  // the 3D pane is hidden (a 1-up slice layout)
   if (inFlight && (moving || !inFlight.moving)) {
     wanted = { moving: moving && (!wanted || wanted.moving), inputAt: wanted ? wanted.inputAt : inputAt };
     return;
@@ -128,12 +168,77 @@ function send(moving, inputAt) {
   seq += 1;
   inFlight = { seq, moving, sentAt: performance.now(), inputAt, state: structuredClone(state) };
   socket.send(JSON.stringify(viewMessage(state, seq, moving, width, height)));
-  if (!moving) history.replaceState(null, '', toHash(state));
+  if (!moving) saveHash();
   drawOrientation($('orientation'), state.az, state.el);
 }
 
+function saveHash() { history.replaceState(null, '', toHash(state)); }
+
+// The canvas in device pixels, so the picture is sharp at any devicePixelRatio.
 function canvasSize() {
-  return { width: Math.max(16, Math.round(canvas.clientWidth)), height: Math.max(16, Math.round(canvas.clientHeight)) };
+  const dpr = window.devicePixelRatio || 1;
+  return { width: Math.max(16, Math.round(canvas.clientWidth * dpr)),
+    height: Math.max(16, Math.round(canvas.clientHeight * dpr)) };
+}
+
+// ---- slice panes ----------------------------------------------------------------------------
+function requestSlices(except) {
+  for (const p of Object.values(panes)) if (p.plane !== except) p.request();
+}
+
+function redrawSlices() { for (const p of Object.values(panes)) p.draw(); }
+
+function drawOutlines() {
+  drawPlaneOutlines($('view-overlay'), state && state.planes ? lastHeader : null, Object.values(panes));
+}
+
+let roiAsked = false;  // an roi request is in flight
+function sendRoi() {
+  const r = state.roi, p = r && panes[r.plane];
+  if (!p || !p.header) return;
+  roiAsked = true;
+  sliceApp.send({ type: 'roi', seq: ++seq, plane: r.plane, position: p.header.position_mm, centre: r.c, radius: r.r,
+    slab: state.slab, slab_mode: state.slabMode });
+}
+
+// What a slice pane changed: the crosshair moves the other panes (and redraws its own lines),
+// a step moves its own pane, the slice window or slab redraws all three.
+function sliceChanged(what, moving, plane) {
+  if (what === 'cross') requestSlices(plane);
+  if (what === 'step') panes[plane].request();
+  if (what === 'sw' || what === 'slab' || what === 'labels') requestSlices();
+  if (what === 'roi') sendRoi();
+  if (what === 'labels') request(false);
+  redrawSlices();
+  drawOutlines();
+  syncSliceControls();
+  clearTimeout(hashTimer);
+  if (!moving) saveHash();
+  else hashTimer = setTimeout(saveHash, 300);  // a scroll or drag has no "up" here: save when it pauses
+}
+let hashTimer = 0;
+
+function syncSliceControls() {
+  $('slab').value = state.slab;
+  $('slab-mode').value = state.slabMode;
+  $('tool').value = state.tool;
+  $('planes').checked = state.planes;
+  const h = Object.values(panes).find((p) => p.header)?.header;
+  const sw = state.sw || (h ? [h.window, h.level] : null);
+  if (sw) { $('slice-window').value = Number(sw[0].toFixed(1)); $('slice-level').value = Number(sw[1].toFixed(1)); }
+  for (const b of document.querySelectorAll('#layouts button')) b.classList.toggle('active', b.dataset.layout === state.layout);
+}
+
+function applyLayout() {
+  $('layout').className = state.layout === '2x2' ? 'l-2x2' : 'l-1';
+  for (const el of document.querySelectorAll('#layout .pane')) el.classList.toggle('active', el.dataset.pane === state.layout);
+  syncSliceControls();
+}
+
+function setLayout(layout) {
+  state.layout = LAYOUTS.includes(layout) ? layout : '2x2';
+  applyLayout();
+  saveHash();
 }
 
 // ---- stats overlay ------------------------------------------------------------------------
@@ -212,6 +317,10 @@ canvas.addEventListener('wheel', (e) => {
   wheelTimer = setTimeout(() => request(false), 120);  // a wheel has no "up": settle when it pauses
 }, { passive: false });
 canvas.addEventListener('dblclick', () => resetCamera());
+for (const p of Object.values(panes)) {
+  document.querySelector(`.pane[data-pane="${p.plane}"] canvas`).addEventListener('dblclick', () =>
+    setLayout(state.layout === p.plane ? '2x2' : p.plane));
+}
 
 function resetCamera() {
   Object.assign(state, { az: 0, el: 0, zoom: 1, pan: [0, 0] });
@@ -263,6 +372,7 @@ function syncControls() {
   $('distance').value = state.distance;
   $('crop').value = state.crop ? state.crop.join(',') : '';
   $('clip').value = state.clip ? state.clip.join(',') : '';
+  syncSliceControls();
 }
 
 function parseList(text, n) {
@@ -341,13 +451,36 @@ function bindControls() {
     message(`loading ${path}…`);
     waitForScan();
   });
-  new ResizeObserver(() => request(false)).observe(canvas);
+  new ResizeObserver(() => { request(false); drawOutlines(); }).observe(canvas);
   window.addEventListener('hashchange', () => {
     state = parseHash(location.hash);
+    if (!state.cross && info && info.scan) state.cross = centreVoxelWorld(info.scan);
+    applyLayout();
     syncControls();
     syncEditor();
     request(false);
+    requestSlices();
   });
+  for (const b of document.querySelectorAll('#layouts button')) b.addEventListener('click', () => setLayout(b.dataset.layout));
+  $('slab').addEventListener('change', () => {
+    const v = Number($('slab').value);
+    if (!(v >= 0)) return message('slab thickness must be >= 0 mm');
+    state.slab = v;
+    sliceChanged('slab', false);
+    sliceChanged('roi', false);
+  });
+  $('slab-mode').addEventListener('change', () => { state.slabMode = $('slab-mode').value; sliceChanged('slab', false); });
+  $('tool').addEventListener('change', () => { state.tool = $('tool').value; saveHash(); });
+  $('planes').addEventListener('change', () => { state.planes = $('planes').checked; drawOutlines(); saveHash(); });
+  $('clear-meas').addEventListener('click', () => { state.meas = state.roi = null; sliceChanged('meas', false); });
+  const sliceWl = () => {
+    const w = Number($('slice-window').value), l = Number($('slice-level').value);
+    if (!(w > 0) || !Number.isFinite(l)) return message('slice window must be > 0 and level a number');
+    state.sw = [w, l];
+    sliceChanged('sw', false);
+  };
+  $('slice-window').addEventListener('change', sliceWl);
+  $('slice-level').addEventListener('change', sliceWl);
 }
 
 function savePng() {
@@ -369,8 +502,13 @@ async function loadInfo() {
     setTfPointLimit(info.limits.max_tf_points);
     for (const id of ['d1', 'd2']) Object.assign($(id), { min: info.limits.d_min, max: info.limits.d_max });
     state = parseHash(location.hash);
+    // A label map draws its surfaces in the fixed mode: open in it unless the URL says otherwise.
+    if (info.scan && info.scan.labels && !new URLSearchParams(location.hash.slice(1)).has('mode')) state.mode = 'fixed';
     drawOrientation($('orientation'), state.az, state.el);
+    applyLayout();
   }
+  if (info.scan && !state.cross) state.cross = centreVoxelWorld(info.scan);
+  fillLabelPanel($('labels-section'), info.scan && info.scan.labels, state, () => sliceChanged('labels', false));
   const presets = info.presets.map((p) => p.name).concat(['window', 'custom']);
   fillSelect($('preset'), presets, state.preset);
   fillSelect($('mode'), info.modes, state.mode);
@@ -395,9 +533,11 @@ async function waitForScan() {
     if (now.load_error) return;
     if (now.scan && now.scan.id !== before && !now.loading) {
       message('');
-      Object.assign(state, defaultState(), { mode: state.mode });
+      Object.assign(state, defaultState(), { mode: state.mode, layout: state.layout });
+      state.cross = centreVoxelWorld(now.scan);
       syncControls();
       syncEditor();
+      requestSlices();
       return request(false);
     }
   }

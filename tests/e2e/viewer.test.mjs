@@ -22,7 +22,7 @@ let code = 1;
 try {
   const page = await browser.newPage({ viewport: { width: 640, height: 480 }, acceptDownloads: true });
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
-  await page.goto(server.url);
+  await page.goto(`${server.url}#layout=3d`);  // the 3D view alone (the slice panes: mpr.test.mjs)
 
   // Resolves with the canvas once a still frame newer than `after` is painted.
   const stillAfter = async (after) => {

@@ -1,0 +1,203 @@
+// One slice pane (axial, coronal or sagittal): asks the server for its plane at the crosshair
+// (one request in flight, the newest wish sent when it lands), paints the PNG fitted to the
+// pane at devicePixelRatio, draws the overlays, and turns input into crosshair, slice, window/
+// level and measurement changes:
+//   click or shift-drag: move the crosshair (tool "cross"; shift-drag with any tool)
+//   wheel, up/down arrows: one slice;  right- or alt-drag: window/level (all slice panes)
+//   tool "distance": two clicks;  tool "roi": press at the centre, drag the radius
+import { PLANES, add, dot, edgeLetters, fitImage, imagePixelAt, scale, screenOf, pixelOf, steppedPosition, worldOf } from './slice_geometry.js';
+import { drawCrosshair, drawInfo, drawLetters, drawMeasurement, drawRoi, drawScaleBar } from './slice_overlay.js';
+import { sliceEncoding, sliceMessage } from './view_state.js';
+
+// The raw pixels of a slice (grey or RGB) as RGBA.
+function rawImage(header, bytes) {
+  const n = header.width * header.height, ch = header.channels, out = new ImageData(header.width, header.height);
+  const d = out.data;
+  for (let i = 0, j = 0; i < n; ++i, j += ch) {
+    d[4 * i] = bytes[j];
+    d[4 * i + 1] = bytes[j + (ch === 3 ? 1 : 0)];
+    d[4 * i + 2] = bytes[j + (ch === 3 ? 2 : 0)];
+    d[4 * i + 3] = 255;
+  }
+  return out;
+}
+
+// app: { state, send(message) -> seq, changed(what, moving), message(text) }
+export function createSlicePane(plane, el, app) {
+  const canvas = el.querySelector('canvas');
+  const g = canvas.getContext('2d');
+  const pane = { plane, header: null, image: null, source: null, painted: -1, frames: [], roi: null,
+    inFlight: null, wanted: false };
+  let drag = null;
+  const encoding = sliceEncoding(location.hostname, location.hash);  // as the page was opened
+
+  const position = () => dot(app.state.cross, PLANES[plane].axis);
+  const fit = () => fitImage(pane.header, canvas.clientWidth, canvas.clientHeight);
+
+  pane.request = () => {
+    if (!app.state.cross) return;
+    if (pane.inFlight) { pane.wanted = true; return; }
+    pane.wanted = false;
+    const seq = app.nextSeq();
+    pane.inFlight = { seq, at: performance.now(), inputAt: pane.pendingInput ?? performance.now() };
+    pane.pendingInput = null;
+    app.send(sliceMessage(app.state, seq, plane, position(), encoding));
+  };
+
+  pane.landed = (seq) => {
+    if (!pane.inFlight || pane.inFlight.seq !== seq) return;
+    pane.inFlight = null;
+    if (pane.wanted) pane.request();
+  };
+
+  // bytes: the PNG, or the raw pixels (header.channels per pixel).
+  pane.onSlice = async (header, bytes) => {
+    const sent = pane.inFlight && pane.inFlight.seq === header.seq ? pane.inFlight : null;
+    const t0 = performance.now();
+    // Raw pixels go straight into a canvas of the slice's size (putImageData, ~1 ms at 512x512);
+    // a PNG is decoded by the browser.
+    let image, source;
+    if (header.format === 'raw') {
+      image = rawImage(header, bytes);
+      source = new OffscreenCanvas(header.width, header.height);
+      source.getContext('2d').putImageData(image, 0, 0);
+    } else {
+      image = new Blob([bytes], { type: 'image/png' });
+      source = await createImageBitmap(image);
+    }
+    if (header.seq > pane.painted) {
+      if (pane.source && pane.source.close) pane.source.close();
+      Object.assign(pane, { header, image, source, painted: header.seq });
+      const t1 = performance.now();
+      pane.draw();
+      const now = performance.now();
+      pane.frames.push({ seq: header.seq, at: now, latency: sent ? now - sent.inputAt : null,
+        round_trip: sent ? now - sent.at : null, render_ms: header.render_ms, encode_ms: header.encode_ms,
+        queue_ms: header.queue_ms, decode_ms: t1 - t0, draw_ms: now - t1, position: header.position_mm,
+        index: header.index });
+      if (pane.frames.length > 2000) pane.frames.shift();
+    } else if (source.close) {
+      source.close();
+    }
+    pane.landed(header.seq);
+  };
+
+  pane.draw = () => {
+    const dpr = window.devicePixelRatio || 1, w = canvas.clientWidth, h = canvas.clientHeight;
+    if (!w || !h) return;
+    if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
+      canvas.width = Math.round(w * dpr);
+      canvas.height = Math.round(h * dpr);
+    }
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.fillStyle = '#000';
+    g.fillRect(0, 0, w, h);
+    if (!pane.header) return;
+    const f = fit(), s = app.state;
+    g.imageSmoothingEnabled = true;
+    g.imageSmoothingQuality = 'high';
+    g.drawImage(pane.source, f.x, f.y, pane.header.width * f.k, pane.header.height * f.k);
+    if (s.cross) drawCrosshair(g, f, pane.header, plane, s.cross, w, h);
+    if (s.meas && s.meas.plane === plane) drawMeasurement(g, f, pane.header, s.meas);
+    if (s.roi && s.roi.plane === plane) drawRoi(g, f, pane.header, s.roi, pane.roi);
+    drawLetters(g, pane.header, w, h);
+    drawInfo(g, plane, pane.header, w, h);
+    drawScaleBar(g, f, pane.header, w, h);
+  };
+
+  // The world point under a pointer event, on this pane's plane; `snap`: at a pixel centre.
+  const worldAt = (e, snap) => {
+    const r = canvas.getBoundingClientRect();
+    let [c, row] = imagePixelAt(fit(), e.clientX - r.left, e.clientY - r.top);
+    if (snap) [c, row] = [Math.round(c), Math.round(row)];
+    return worldOf(pane.header, c, row);
+  };
+  // For the tests: the page coordinates of a world point in this pane.
+  pane.pageOf = (p) => {
+    const r = canvas.getBoundingClientRect(), [x, y] = screenOf(fit(), pixelOf(pane.header, p));
+    return { x: r.left + x, y: r.top + y };
+  };
+
+  pane.letters = () => edgeLetters(pane.header);
+  // For the tests: the slice's pixels as the server sent them (RGBA ImageData).
+  pane.pixels = async () => {
+    if (pane.image instanceof ImageData) return pane.image;
+    const bmp = await createImageBitmap(pane.image, { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
+    const c = new OffscreenCanvas(bmp.width, bmp.height), g = c.getContext('2d');
+    g.drawImage(bmp, 0, 0);
+    return g.getImageData(0, 0, bmp.width, bmp.height);
+  };
+
+  // `pendingInput`: when the oldest input not yet asked for happened (input-to-paint latency).
+  pane.step = (steps, inputAt = performance.now()) => {
+    if (!pane.header || !app.state.cross) return;
+    pane.pendingInput ??= inputAt;
+    const axis = PLANES[plane].axis, next = steppedPosition(pane.header, position(), steps);
+    app.state.cross = add(app.state.cross, scale(axis, next - position()));
+    app.changed('step', true, plane);
+  };
+
+  canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+  canvas.addEventListener('pointerdown', (e) => {
+    if (!pane.header) return;
+    e.preventDefault();
+    canvas.focus();
+    canvas.setPointerCapture(e.pointerId);
+    const s = app.state;
+    if (e.button === 2 || (e.button === 0 && e.altKey)) {
+      drag = { kind: 'wl', x: e.clientX, y: e.clientY, wl: [pane.header.window, pane.header.level] };
+    } else if (e.button === 0 && (e.shiftKey || s.tool === 'cross')) {
+      drag = { kind: 'cross' };
+      s.cross = worldAt(e, true);
+      app.changed('cross', true, plane);
+    } else if (e.button === 0 && s.tool === 'distance') {
+      const p = worldAt(e, false);
+      s.meas = s.meas && s.meas.plane === plane && !s.meas.b ? { ...s.meas, b: p } : { plane, a: p, b: null };
+      app.changed('meas', false);
+    } else if (e.button === 0 && s.tool === 'roi') {
+      drag = { kind: 'roi' };
+      s.roi = { plane, c: worldAt(e, false), r: 0 };
+      pane.roi = null;
+      pane.draw();
+    }
+  });
+  canvas.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    const s = app.state;
+    if (drag.kind === 'wl') {
+      const dx = e.clientX - drag.x, dy = e.clientY - drag.y, k = drag.wl[0] / Math.max(1, canvas.clientWidth);
+      Object.assign(drag, { x: e.clientX, y: e.clientY });
+      drag.wl = [Math.max(1, drag.wl[0] + dx * k * 2), drag.wl[1] - dy * k * 2];
+      s.sw = [...drag.wl];
+      app.changed('sw', true);
+    } else if (drag.kind === 'cross') {
+      s.cross = worldAt(e, true);
+      app.changed('cross', true, plane);
+    } else if (drag.kind === 'roi') {
+      const p = worldAt(e, false);
+      s.roi.r = Math.hypot(...p.map((x, i) => x - s.roi.c[i]));
+      pane.draw();
+    }
+  });
+  const endDrag = () => {
+    if (!drag) return;
+    const kind = drag.kind;
+    drag = null;
+    if (kind === 'roi') app.changed('roi', false);
+    else app.changed(kind, false, plane);
+  };
+  canvas.addEventListener('pointerup', endDrag);
+  canvas.addEventListener('pointercancel', endDrag);
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    pane.step(e.deltaY < 0 ? 1 : -1, e.timeStamp || performance.now());
+  }, { passive: false });
+  canvas.addEventListener('keydown', (e) => {
+    const steps = { ArrowUp: 1, ArrowDown: -1, PageUp: 10, PageDown: -10 }[e.key];
+    if (!steps) return;
+    e.preventDefault();
+    pane.step(steps);
+  });
+  new ResizeObserver(() => pane.draw()).observe(canvas);
+  return pane;
+}
