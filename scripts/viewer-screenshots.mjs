@@ -36,7 +36,8 @@ const f = (p) => p.map((x) => x.toFixed(2)).join(',');
 const shots = [
   ['head-2x2-crosshair', `cross=${f(leftGlobe)}&planes=1&lbl=0&sw=400,40`],
   ['head-slab-mip', `cross=${f(leftGlobe)}&slab=20&slabmode=mip&sw=2000,500&lbl=0`],
-  ['head-labels', `cross=${f(lesion)}&mode=fixed&sw=80,40`],
+  // A faint TF so the lesion's surface shows through the head in 3D.
+  ['head-labels', `cross=${f(lesion)}&mode=fixed&sw=80,40&az=35&el=15&tf=-200,0,0,0,0;300,0.9,0.8,0.7,0.004;1500,1,1,1,0.01`],
   ['head-measure', `cross=${f(leftGlobe)}&lbl=0&sw=400,40&meas=axial:${f(leftGlobe)},${f(rightGlobe)}&roi=axial:${f(brain)},8`],
 ];
 const page = await browser.newPage({ viewport: { width: w, height: h }, deviceScaleFactor: dpr });

@@ -55,7 +55,7 @@ const tfEditor = createTfEditor($('tf-canvas'), $('tf-zoom'), (points, moving) =
   state.tf = points.map((p) => [...p]);
   syncControls();
   request(moving);
-});
+}, $('tf-color'));
 probe.tfEditor = tfEditor;
 
 function message(text) { $('message').textContent = text || ''; }

@@ -28,9 +28,11 @@ export function drawLetters(g, header, w, h) {
 
 export function drawInfo(g, plane, header, w, h) {
   const axisLetter = { axial: 'S', coronal: 'P', sagittal: 'L' }[plane];
-  const slab = header.slab_mm > 0 ? `  ${header.slab_mode.toUpperCase()} slab ${header.slab_mm} mm (${header.slab_planes} planes)` : '';
-  label(g, `${plane}  ${axisLetter} ${header.position_mm.toFixed(1)} mm  index ${header.index}/${header.index_count - 1}${slab}`,
+  label(g, `${plane}  ${axisLetter} ${header.position_mm.toFixed(1)} mm  index ${header.index}/${header.index_count - 1}`,
     8, 8, 'left', 'top', PLANES[plane].color);
+  if (header.slab_mm > 0)
+    label(g, `${header.slab_mode.toUpperCase()} slab ${header.slab_mm} mm (${header.slab_planes} planes)`, 8, 26, 'left', 'top',
+      PLANES[plane].color);
   label(g, `W ${Math.round(header.window)}  L ${Math.round(header.level)}`, 8, h - 8, 'left', 'bottom');
 }
 

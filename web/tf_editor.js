@@ -1,7 +1,9 @@
 // The transfer-function editor: the volume's histogram (log counts, grey) under the
 // piecewise-linear opacity curve, its points filled with their colour. Drag a point to move it
 // (value and opacity), click empty space to add one (colour interpolated from its neighbours),
-// right- or double-click a point to delete it (two always stay). The opacity axis zooms
+// right- or double-click a point to delete it (two always stay), shift-drag anywhere to slide the
+// whole curve along the value axis (3D Slicer's "shift"), alt-click a point to pick its colour
+// (`colorInput`, an <input type=color>). The opacity axis zooms
 // (full height = 1/zoom) because per-voxel opacities are small and the detail is near 0.
 // Points are [value, r, g, b, opacity] as in the view request's "tf" (data units, [0, 1]).
 
@@ -36,7 +38,7 @@ const css = ([r, g, b], a = 1) => `rgba(${Math.round(r * 255)},${Math.round(g * 
 
 // onChange(points, moving): called on every edit; moving is true while a point is dragged,
 // and a final onChange(points, false) follows on release.
-export function createTfEditor(canvas, zoomSelect, onChange) {
+export function createTfEditor(canvas, zoomSelect, onChange, colorInput = null) {
   const g = canvas.getContext('2d');
   let points = [[0, 0, 0, 0, 0], [1, 1, 1, 1, 1]];
   let histogram = null;   // {lo, hi, counts}
@@ -44,6 +46,8 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
   let zoom = 1;
   let dragging = -1;      // index of the point being dragged
   let moved = false;
+  let shifting = null;    // {x, values}: a shift-drag's start and the points' values then
+  let picking = -1;       // the point whose colour the colour input edits
 
   const top = () => 1 / zoom;
   const xOf = (v) => ((v - domain[0]) / (domain[1] - domain[0])) * canvas.width;
@@ -151,6 +155,17 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
     let i = pointAt(x, y);
     if (e.button === 2) return remove(i);
     if (e.button !== 0) return;
+    if (e.shiftKey) {
+      shifting = { x, values: points.map((p) => p[0]) };
+      canvas.setPointerCapture(e.pointerId);
+      return;
+    }
+    if (e.altKey && i >= 0 && colorInput) {
+      picking = i;
+      colorInput.value = '#' + points[i].slice(1, 4).map((c) => Math.round(c * 255).toString(16).padStart(2, '0')).join('');
+      colorInput.click();
+      return;
+    }
     if (i < 0) {
       if (points.length >= maxPoints) return;
       const value = valueAt(x);
@@ -168,6 +183,13 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
     if (moved) onChange(points, true);
   });
   canvas.addEventListener('pointermove', (e) => {
+    if (shifting) {
+      const dv = valueAt(local(e)[0]) - valueAt(shifting.x);
+      points.forEach((p, k) => { p[0] = shifting.values[k] + dv; });
+      draw();
+      onChange(points, true);
+      return;
+    }
     if (dragging < 0) return;
     const [x, y] = local(e);
     // A point stays between its neighbours, so the curve remains a function of the value.
@@ -181,6 +203,11 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
     onChange(points, true);
   });
   const release = () => {
+    if (shifting) {
+      shifting = null;
+      onChange(points, false);
+      return;
+    }
     if (dragging < 0) return;
     dragging = -1;
     draw();
@@ -194,6 +221,15 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
     const k = clamp(ZOOMS.indexOf(zoom) + (e.deltaY < 0 ? 1 : -1), 0, ZOOMS.length - 1);
     setZoom(ZOOMS[k]);
   }, { passive: false });
+  if (colorInput) {
+    colorInput.addEventListener('input', () => {
+      if (picking < 0 || picking >= points.length) return;
+      const h = colorInput.value;
+      points[picking].splice(1, 3, ...[1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16) / 255));
+      draw();
+      onChange(points, false);
+    });
+  }
   zoomSelect.replaceChildren(...ZOOMS.map((z) => new Option(`${z}×`, String(z))));
   zoomSelect.addEventListener('change', () => setZoom(Number(zoomSelect.value)));
 
@@ -207,6 +243,12 @@ export function createTfEditor(canvas, zoomSelect, onChange) {
       if (keepZoom) draw(); else fitZoom();
     },
     get points() { return points; },
+    // For the browser tests: what alt-clicking point i and choosing colour `hex` does.
+    pickColor(i, hex) {
+      picking = i;
+      colorInput.value = hex;
+      colorInput.dispatchEvent(new Event('input'));
+    },
     get zoom() { return zoom; },
     // Page coordinates of point i, for the browser tests.
     pointPosition(i) {

@@ -135,6 +135,24 @@ try {
   check(zoom === 4 && (await page.inputValue('#tf-zoom')) === '4', `the wheel zoomed the opacity axis to ${zoom}x`);
   seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
 
+  // Shift-drag slides the whole curve along the value axis (Slicer's "shift"); a point's colour
+  // can be picked.
+  const unshifted = await page.evaluate(() => window.dasray.tfEditor.points.map((p) => p[0]));
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + box.width * 0.3, box.y + box.height * 0.5);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.5, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const shifted = await page.evaluate(() => window.dasray.state.tf.map((p) => p[0]));
+  const deltas = shifted.map((v, i) => v - unshifted[i]);
+  check(deltas.length === unshifted.length && deltas[0] > 1 && deltas.every((d) => Math.abs(d - deltas[0]) < 1e-6),
+    `shift-drag slid every point by the same ${deltas[0]?.toFixed(1)} along the value axis`);
+  await page.evaluate(() => window.dasray.tfEditor.pickColor(0, '#ff0000'));
+  const picked = await page.evaluate(() => window.dasray.state.tf[0].slice(1, 4));
+  check(picked[0] === 1 && picked[1] === 0 && picked[2] === 0, `the colour picker set point 0 to ${picked}`);
+  seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
+
   // Resize: the next still frame has the new canvas size.
   await page.setViewportSize({ width: 800, height: 560 });
   await page.waitForFunction(() => window.dasray.painted.width === 800 && !window.dasray.painted.moving, null,
