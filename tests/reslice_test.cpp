@@ -178,6 +178,31 @@ TEST(Reslice, ObliqueAlongAnAxisIsTheStandardPlaneAndTiltedPlanesCoverTheVolume)
   EXPECT_GT(inside, 20 * 16);
 }
 
+// Planes on voxel centres are read straight from the voxels (reslice.cpp's voxel lattice); a
+// float volume with a NaN voxel takes the sampling path. Both must give the same values.
+TEST(Reslice, VoxelLatticeEqualsSampling) {
+  // Equal spacings: every standard plane's pixels land on voxel centres.
+  const Volume ints = ramp_volume({1.5, 1.5, 1.5});
+  Volume floats({20, 24, 16}, ScalarType::float32, {1.5, 1.5, 1.5}, {-10, -12, -8});
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 24; ++j)
+      for (int i = 0; i < 20; ++i) floats.set_value(i, j, k, ints.value_at(i, j, k));
+  floats.update_range();
+  // Voxel (0, 0, 0), far from the planes compared, set after the range (which refuses NaN).
+  const_cast<float*>(floats.data<float>())[0] = NAN;
+  for (const SliceOrientation o : {SliceOrientation::axial, SliceOrientation::coronal, SliceOrientation::sagittal})
+    for (const double slab : {0.0, 5.0}) {
+      ResliceParams p;
+      p.slab_mm = slab;
+      p.slab_mode = SlabMode::mean;
+      const SliceImage a = slice_at_index(ints, o, 8, p), b = slice_at_index(floats, o, 8, p);
+      ASSERT_EQ(a.width, b.width);
+      ASSERT_EQ(a.height, b.height);
+      for (std::size_t i = 0; i < a.values.size(); ++i)
+        ASSERT_EQ(a.values[i], b.values[i]) << "plane " << int(o) << " slab " << slab << " pixel " << i;
+    }
+}
+
 TEST(Reslice, BadInputThrowsArgument) {
   const Volume v = ramp_volume();
   const SlicePlane probe = make_plane(SliceOrientation::axial, 0);

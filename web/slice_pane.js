@@ -9,15 +9,22 @@ import { PLANES, add, dot, edgeLetters, fitImage, imagePixelAt, scale, screenOf,
 import { drawCrosshair, drawInfo, drawLetters, drawMeasurement, drawRoi, drawScaleBar } from './slice_overlay.js';
 import { sliceEncoding, sliceMessage } from './view_state.js';
 
-// The raw pixels of a slice (grey or RGB) as RGBA.
+// The raw pixels of a slice (grey or RGB) as RGBA, written a pixel (32 bits) at a time: the
+// page's share of a scroll step.
 function rawImage(header, bytes) {
-  const n = header.width * header.height, ch = header.channels, out = new ImageData(header.width, header.height);
-  const d = out.data;
-  for (let i = 0, j = 0; i < n; ++i, j += ch) {
-    d[4 * i] = bytes[j];
-    d[4 * i + 1] = bytes[j + (ch === 3 ? 1 : 0)];
-    d[4 * i + 2] = bytes[j + (ch === 3 ? 2 : 0)];
-    d[4 * i + 3] = 255;
+  const n = header.width * header.height, out = new ImageData(header.width, header.height);
+  const px = new Uint32Array(out.data.buffer);
+  const little = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+  if (header.channels === 1) {
+    for (let i = 0; i < n; ++i) px[i] = little ? 0xff000000 | (bytes[i] * 0x010101) : (bytes[i] * 0x01010100) | 0xff;
+  } else {
+    const d = out.data;
+    for (let i = 0, j = 0; i < n; ++i, j += 3) {
+      d[4 * i] = bytes[j];
+      d[4 * i + 1] = bytes[j + 1];
+      d[4 * i + 2] = bytes[j + 2];
+      d[4 * i + 3] = 255;
+    }
   }
   return out;
 }

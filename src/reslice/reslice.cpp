@@ -1,8 +1,11 @@
 // reslice(): samples a plane (or a slab of parallel planes) of a volume on a square pixel grid.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <type_traits>
 
 #include "dasray/error.h"
 #include "dasray/reslice.h"
@@ -73,9 +76,79 @@ struct Accumulator {
   }
 };
 
+// A plane along the voxel axes whose pixels all land on voxel centres (the viewer's slice panes,
+// `dasray slice --index`): pixel (c, r) of slab plane `o` is voxel base[o] + c * dc + r * dr.
+struct VoxelLattice {
+  std::vector<std::array<std::int64_t, 3>> base;  // per slab offset
+  std::array<std::int64_t, 3> dc{}, dr{};
+};
+
+// The lattice when every pixel lands on a voxel centre (within kSnap), else nothing. Both filters
+// return the voxel itself there (trilinear weights are exactly 0 and 1), so reading it directly
+// gives the same values as sampling, bit for bit, several times faster.
+template <class T>
+std::optional<VoxelLattice> voxel_lattice(const Volume& volume, const std::vector<double>& offsets, Vec3 n,
+                                          const SliceImage& out) {
+  const Mat3 index_from_world = volume.direction().transposed();
+  const Vec3 s = volume.spacing_mm(), origin = volume.origin_mm();
+  const auto ijk_at = [&](double c, double r, double off) {
+    const Vec3 w = out.origin_mm + out.right * (c * out.pixel_mm) + out.down * (r * out.pixel_mm);
+    return div(index_from_world * (w + n * off - origin), s);
+  };
+  const auto integers = [](Vec3 v, std::array<std::int64_t, 3>* q) {
+    for (int a = 0; a < 3; ++a) {
+      const double r = std::nearbyint(v[a]);
+      if (std::fabs(v[a] - r) >= kSnap) return false;
+      (*q)[a] = static_cast<std::int64_t>(r);
+    }
+    return true;
+  };
+  VoxelLattice l;
+  const Vec3 o = ijk_at(0, 0, 0);
+  if (!integers(ijk_at(1, 0, 0) - o, &l.dc) || !integers(ijk_at(0, 1, 0) - o, &l.dr)) return std::nullopt;
+  // The far corner too: no drift across the image.
+  std::array<std::int64_t, 3> far{};
+  if (!integers(ijk_at(out.width - 1, out.height - 1, 0), &far)) return std::nullopt;
+  for (double off : offsets) {
+    std::array<std::int64_t, 3> b{};
+    if (!integers(ijk_at(0, 0, off), &b)) return std::nullopt;
+    l.base.push_back(b);
+  }
+  if constexpr (std::is_floating_point_v<T>) {
+    // A non-finite voxel makes trilinear's zero weights NaN: leave float volumes with one to it.
+    const T* v = volume.data<T>();
+    for (std::int64_t i = 0, n_voxels = volume.dims().voxel_count(); i < n_voxels; ++i)
+      if (!std::isfinite(v[i])) return std::nullopt;
+  }
+  return l;
+}
+
+template <class T>
+void copy_lattice(const Volume& volume, const ResliceParams& params, const VoxelLattice& l, SliceImage* out) {
+  const GridView<T> grid(volume);
+  const std::int64_t n[3] = {grid.nx, grid.ny, grid.nz};
+  parallel_ranges(0, out->height, [&](int first_row, int last_row) {
+    for (int r = first_row; r != last_row; ++r)
+      for (int c = 0; c < out->width; ++c) {
+        Accumulator acc{params.slab_mode};
+        for (const auto& b : l.base) {
+          std::int64_t q[3];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            q[a] = b[a] + c * l.dc[a] + r * l.dr[a];
+            inside = inside && q[a] >= 0 && q[a] < n[a];
+          }
+          if (inside) acc.add(static_cast<float>(grid.voxels[q[0] + grid.stride_y * q[1] + grid.stride_z * q[2]]));
+        }
+        out->values[std::size_t(r) * out->width + c] = acc.result();
+      }
+  });
+}
+
 template <class T>
 void sample_rows(const Volume& volume, const ResliceParams& params, const std::vector<double>& offsets, Vec3 n,
                  SliceImage* out) {
+  if (const auto lattice = voxel_lattice<T>(volume, offsets, n, *out)) return copy_lattice<T>(volume, params, *lattice, out);
   const GridView<T> grid(volume);
   const Mat3 index_from_world = volume.direction().transposed();
   const Vec3 s = volume.spacing_mm(), origin = volume.origin_mm();
