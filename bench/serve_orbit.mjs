@@ -35,10 +35,10 @@ console.error('orbiting');
 
 const pct = (v, p) => { const s = [...v].sort((a, b) => a - b); return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] : NaN; };
 const startFrames = await page.evaluate(() => window.dasray.frames.length);
-await page.mouse.move(200, 256);
+await page.mouse.move(300, 256);  // right of the panel
 await page.mouse.down();
 const t0 = Date.now();
-let x = 200, step = 0;
+let x = 300, step = 0;
 while (Date.now() - t0 < seconds * 1000) {
   x += 3;  // ~180 px/s at 60 Hz events: a steady orbit of ~72 degrees/s
   await page.mouse.move(x, 256 + 20 * Math.sin(step / 40));

@@ -433,6 +433,7 @@ function bindControls() {
   $('crop').addEventListener('change', onControl(() => { state.crop = parseList($('crop').value, 6); }));
   $('clip').addEventListener('change', onControl(() => { state.clip = parseList($('clip').value, 4); }));
   $('save').addEventListener('click', savePng);
+  $('save-layout').addEventListener('click', () => saveLayout(Number($('save-scale').value), $('save-overlays').checked));
   $('link').addEventListener('click', async () => {
     history.replaceState(null, '', toHash(state));
     try {
@@ -483,15 +484,51 @@ function bindControls() {
   $('slice-level').addEventListener('change', sliceWl);
 }
 
-function savePng() {
-  if (!lastStill) return message('no still frame yet');
+function download(blob, suffix) {
   const a = document.createElement('a');
-  a.href = URL.createObjectURL(lastStill.blob);
-  a.download = `dasray-${(info && info.scan ? info.scan.name : 'view').replace(/[^\w.-]+/g, '_')}.png`;
+  a.href = URL.createObjectURL(blob);
+  a.download = `dasray-${(info && info.scan ? info.scan.name : 'view').replace(/[^\w.-]+/g, '_')}${suffix}.png`;
   document.body.append(a);
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+function savePng() {
+  if (!lastStill) return message('no still frame yet');
+  download(lastStill.blob, '');
+}
+
+// The visible panes as one picture at `scale` pixels per CSS pixel: the slice panes redrawn at
+// that scale (sharp at 2x), the 3D view as rendered with its plane outlines and orientation
+// marker; the letters, scale bars and measurements burned in when `overlays`.
+async function saveLayout(scale, overlays) {
+  const root = $('layout').getBoundingClientRect();
+  const out = new OffscreenCanvas(Math.round(root.width * scale), Math.round(root.height * scale));
+  const g = out.getContext('2d');
+  g.fillStyle = '#333';
+  g.fillRect(0, 0, out.width, out.height);
+  for (const el of document.querySelectorAll('#layout .pane')) {
+    const r = el.getBoundingClientRect();
+    if (!r.width) continue;
+    const x = (r.left - root.left) * scale, y = (r.top - root.top) * scale;
+    const pane = panes[el.dataset.pane];
+    if (pane) {
+      g.setTransform(scale, 0, 0, scale, x, y);
+      pane.drawInto(g, r.width, r.height, overlays);
+    } else {
+      g.setTransform(1, 0, 0, 1, 0, 0);
+      g.drawImage(canvas, x, y, r.width * scale, r.height * scale);
+      if (overlays) {
+        g.drawImage($('view-overlay'), x, y, r.width * scale, r.height * scale);
+        const o = $('orientation'), or = o.getBoundingClientRect();
+        g.drawImage(o, x + (or.left - r.left) * scale, y + (or.top - r.top) * scale, or.width * scale, or.height * scale);
+      }
+    }
+  }
+  const blob = await out.convertToBlob({ type: 'image/png' });
+  probe.savedLayout = { width: out.width, height: out.height, bytes: blob.size };
+  download(blob, `-layout@${scale}x`);
 }
 
 async function loadInfo() {

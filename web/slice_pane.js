@@ -97,13 +97,21 @@ export function createSlicePane(plane, el, app) {
       canvas.height = Math.round(h * dpr);
     }
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    pane.drawInto(g, w, h, true);
+  };
+
+  // Draws the pane (w x h CSS pixels, the context already scaled) into `g`: the slice and, with
+  // `overlays`, the letters, text, scale bar, crosshair and measurements. Also used by "save
+  // layout" at 1x or 2x.
+  pane.drawInto = (g, w, h, overlays) => {
     g.fillStyle = '#000';
     g.fillRect(0, 0, w, h);
     if (!pane.header) return;
-    const f = fit(), s = app.state;
+    const f = fitImage(pane.header, w, h), s = app.state;
     g.imageSmoothingEnabled = true;
     g.imageSmoothingQuality = 'high';
     g.drawImage(pane.source, f.x, f.y, pane.header.width * f.k, pane.header.height * f.k);
+    if (!overlays) return;
     if (s.cross) drawCrosshair(g, f, pane.header, plane, s.cross, w, h);
     if (s.meas && s.meas.plane === plane) drawMeasurement(g, f, pane.header, s.meas);
     if (s.roi && s.roi.plane === plane) drawRoi(g, f, pane.header, s.roi, pane.roi);

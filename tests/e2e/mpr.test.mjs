@@ -91,7 +91,7 @@ function paneColourAt(page, plane, box) {
 }
 
 try {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
   const page = await context.newPage();
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
   await page.goto(server.url);
@@ -251,6 +251,15 @@ try {
   const redHidden = await frame3d();
   check(redShown > 50 && redHidden < redShown / 10, `the red label surface in 3D: ${redShown} red pixels shown, ${redHidden} hidden`);
   await page.check('.label-row[data-label="1"] input[type=checkbox]');
+
+  // "save layout" at 2x: the whole 2x2 layout at twice the CSS size, overlays burned in.
+  await page.selectOption('#save-scale', '2');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save-layout')]);
+  const saved = path.join(opt.out, 'mpr-saved-layout@2x.png');
+  await download.saveAs(saved);
+  const png = readFileSync(saved);
+  check(png.subarray(1, 4).toString() === 'PNG' && png.readUInt32BE(16) === 2560 && png.readUInt32BE(20) === 1600,
+    `save layout at 2x wrote a ${png.readUInt32BE(16)}x${png.readUInt32BE(20)} PNG of the 1280x800 layout`);
   await context.close();
 
   // Layouts: 1280x800 and 1920x1080 at devicePixelRatio 1 and 2, and the 1-up layouts.
