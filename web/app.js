@@ -4,7 +4,7 @@
 // request follows at once (full resolution, lossless PNG). One request is in flight at a time
 // and input is coalesced into the next, so a slow frame never queues up stale ones.
 import { LAYOUTS, VIEWS, defaultState, parseHash, setServerInfo, toHash, viewMessage } from './view_state.js';
-import { drawOrientation } from './orientation.js';
+import { cameraBasis, drawOrientation } from './orientation.js';
 import { createTfEditor, remapPoints, setTfPointLimit } from './tf_editor.js';
 import { PLANES, centreVoxelWorld } from './slice_geometry.js';
 import { createSlicePane } from './slice_pane.js';
@@ -34,7 +34,8 @@ let lastHeader = null;
 const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 }, frames: [], errors: [],
   captureNext: false, captures: [],
   show(s) { state = structuredClone(s); request(false); },
-  get state() { return state; }, get seq() { return seq; }, get header() { return lastHeader; } };
+  get state() { return state; }, get seq() { return seq; }, get header() { return lastHeader; },
+  cameraBasis };
 window.dasray = probe;
 
 // The slice panes share the socket, the sequence numbers and the state with the 3D view.

@@ -252,6 +252,35 @@ try {
   check(redShown > 50 && redHidden < redShown / 10, `the red label surface in 3D: ${redShown} red pixels shown, ${redHidden} hidden`);
   await page.check('.label-row[data-label="1"] input[type=checkbox]');
 
+  // The 3D pane from the six views: the left marker lies where the server's camera projects it
+  // (the frame's projection), lit there, on the side the orientation marker's L arrow points to.
+  await page.uncheck('#labels-show');
+  for (const view of ['anterior', 'posterior', 'left', 'right', 'superior', 'inferior']) {
+    await page.click(`#views button[data-view="${view}"]`);
+    // The still frame of this view: its camera looks along -toEye of the page's orbit frame.
+    await page.waitForFunction(() => {
+      const d = window.dasray, h = d.header, b = d.cameraBasis(d.state.az, d.state.el);
+      return h && !d.painted.moving && !h.labels &&
+        h.projection.forward.every((f, i) => Math.abs(f + b.toEye[i]) < 1e-6);
+    }, null, { timeout: 90000 }).catch(() => {});
+    const r = await page.evaluate(async ({ lo, hi }) => {
+      const { project } = await import('./plane_outlines.js');
+      const h = window.dasray.header, s = window.dasray.state, c = document.getElementById('view');
+      const mid = lo.map((v, a) => (v + hi[a]) / 2), p = project(h.projection, mid);
+      const basis = window.dasray.cameraBasis(s.az, s.el);
+      const g = c.getContext('2d'), d = g.getImageData(Math.round(p[0]) - 1, Math.round(p[1]) - 1, 3, 3).data;
+      let lit = 0;
+      for (let i = 0; i < d.length; i += 4) lit = Math.max(lit, d[i] + d[i + 1] + d[i + 2]);
+      return { x: p[0] / c.width, y: p[1] / c.height, lit, lRight: basis.right[0], lUp: basis.up[0] };
+    }, { lo: worldOfVoxel(BOXES.left.lo), hi: worldOfVoxel(BOXES.left.hi) });
+    const sideOk = (Math.abs(r.lRight) < 0.5 || Math.sign(r.x - 0.5) === Math.sign(r.lRight)) &&
+      (Math.abs(r.lUp) < 0.5 || Math.sign(0.5 - r.y) === Math.sign(r.lUp));
+    const facing = view === 'left';  // from the left the marker faces the camera; otherwise it may be hidden
+    check(sideOk && (!facing || r.lit > 60), `3D ${view} view: the left marker projects to (${r.x.toFixed(2)}, ${r.y.toFixed(2)}), on the side of the marker's L arrow (${r.lRight.toFixed(2)} right, ${r.lUp.toFixed(2)} up)${facing ? `, lit ${r.lit}` : ''}`);
+  }
+  await page.click('#views button[data-view="anterior"]');
+  await page.check('#labels-show');
+
   // "save layout" at 2x: the whole 2x2 layout at twice the CSS size, overlays burned in.
   await page.selectOption('#save-scale', '2');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save-layout')]);
