@@ -104,6 +104,7 @@ async function onFrame(buffer) {
     // The ROI reads the slice it is drawn on: ask again when that slice moved (or on load).
     if (state.roi && state.roi.plane === header.plane && (!pane.roi || pane.roi.position_mm !== header.position_mm) &&
         !roiAsked) sendRoi();
+    if (!state.sw) syncSliceControls();  // the SW/SL fields show the server's default window
     drawOutlines();
     return;
   }

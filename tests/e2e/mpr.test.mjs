@@ -313,8 +313,8 @@ try {
           check(shown.length === 1 && shown[0][0] === one && shown[0][1] === w && shown[0][2] === h &&
             (await p.evaluate(() => location.hash)).includes(`layout=${one}`),
             `the 1-up ${one} layout fills the window and is in the URL (${JSON.stringify(shown)})`);
-          if (one !== '3d') await slicesAfter(p, await p.evaluate(() => window.dasray.seq) - 3).catch(() => {});
-          else await p.waitForFunction(() => !window.dasray.painted.moving && window.dasray.painted.width === 1280, null, { timeout: 60000 }).catch(() => {});
+          // A slice pane redraws its last slice at the new size; the 3D view renders anew.
+          if (one === '3d') await p.waitForFunction(() => !window.dasray.painted.moving && window.dasray.painted.width === 1280, null, { timeout: 60000 }).catch(() => {});
           await p.screenshot({ path: path.join(opt.out, `mpr-1up-${one}.png`) });
         }
       }
