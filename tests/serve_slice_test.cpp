@@ -184,6 +184,10 @@ TEST(ServeSlice, BadSliceMessagesAreRefusedWithAReason) {
   EXPECT_NE(refusal(R"({"type":"roi","plane":"axial"})").find("'centre'"), std::string::npos);
   EXPECT_NE(refusal(R"({"type":"roi","centre":[0,0,0],"radius":-2})").find("'radius'"), std::string::npos);
   EXPECT_NE(refusal(R"({"type":"roi","centre":[0,0],"radius":2})").find("'centre'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"orient","code":"XYZ"})").find("XYZ"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"orient","flips":["w"]})").find("w"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"orient","flips":"x"})").find("'flips'"), std::string::npos);
+  EXPECT_EQ(parse_client_message(R"({"type":"orient","code":"RAS","flips":["x","z"]})").orient.flips.size(), 2u);
   // A plane that misses the volume is refused when rendered, not a crash.
   const auto scan = prepare_scan(ramp(), "ramp", 1, 0);
   try {

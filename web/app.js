@@ -483,6 +483,14 @@ function bindControls() {
     sliceChanged('sw', false);
   };
   $('slice-window').addEventListener('change', sliceWl);
+  // Orientation: the server re-prepares the scan with the new axes (like opening another scan).
+  const orient = (m) => {
+    if (!socket || socket.readyState !== WebSocket.OPEN) return;
+    socket.send(JSON.stringify({ type: 'orient', ...m }));
+    waitForScan();
+  };
+  $('orient-code').addEventListener('change', () => { if ($('orient-code').value) orient({ code: $('orient-code').value }); });
+  for (const b of document.querySelectorAll('[data-flip]')) b.addEventListener('click', () => orient({ flips: [b.dataset.flip] }));
   $('slice-level').addEventListener('change', sliceWl);
 }
 
@@ -559,6 +567,7 @@ async function loadInfo() {
     fillSelect($('scan'), [{ label: info.scan ? `(${info.scan.name})` : '(pick a scan)', value: '' }, ...entries], '');
   }
   if (info.load_error) message(info.load_error);
+  if (info.scan) $('orient-now').textContent = `now ${info.scan.orientation}`;
   syncControls();
   syncEditor();
   return info;
@@ -574,6 +583,7 @@ async function waitForScan() {
       message('');
       Object.assign(state, defaultState(), { mode: state.mode, layout: state.layout });
       state.cross = centreVoxelWorld(now.scan);
+      fillLabelPanel($('labels-section'), now.scan.labels, state, () => sliceChanged('labels', false));
       syncControls();
       syncEditor();
       requestSlices();

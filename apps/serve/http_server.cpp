@@ -76,6 +76,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         send(nlohmann::json{{"type", "opening"}, {"path", m.open.path}}.dump(), false);
         return;
       }
+      if (m.type == "orient") {
+        ctx_.reorient(m.orient);
+        send(nlohmann::json{{"type", "opening"}, {"path", "reoriented"}}.dump(), false);
+        return;
+      }
       if (m.type == "slice" || m.type == "roi") {
         seq = m.slice.seq;
         queue_slice(m.slice, m.type == "roi");

@@ -6,6 +6,7 @@
 #include "dasray/distance_function.h"
 #include "dasray/error.h"
 #include "dasray/names.h"
+#include "dasray/orientation.h"
 #include "json_fields.h"
 #include "slice_protocol.h"
 
@@ -106,8 +107,19 @@ ClientMessage parse_client_message(const std::string& message, const ViewRequest
     if (m.open.path.empty()) bad("'open' needs a 'path'");
   } else if (m.type == "slice" || m.type == "roi") {
     m.slice = parse_slice_request(j, m.type == "roi");
+  } else if (m.type == "orient") {
+    m.orient.code = text(j, "code", "");
+    if (!m.orient.code.empty()) direction_from_code(m.orient.code);  // throws naming the code
+    if (j.contains("flips") && !j["flips"].is_null()) {
+      if (!j["flips"].is_array() || j["flips"].size() > 3) bad("'flips': expected at most 3 of \"x\", \"y\", \"z\"");
+      for (const json& f : j["flips"]) {
+        if (!f.is_string()) bad("'flips': expected \"x\", \"y\" or \"z\"");
+        parse_axis(f.get<std::string>());
+        m.orient.flips.push_back(f.get<std::string>());
+      }
+    }
   } else {
-    bad("unknown message type '" + m.type + "': expected view, open, slice or roi");
+    bad("unknown message type '" + m.type + "': expected view, open, slice, roi or orient");
   }
   return m;
 }

@@ -9,6 +9,9 @@
 //    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
 //   {"type":"open", "path":"relative/to/root"}
 //   {"type":"slice", ...} and {"type":"roi", ...}: the slice panes (slice_protocol.h)
+//   {"type":"orient", "code":"RAS"|null, "flips":["x", ...]}: set or correct the scan's
+//    voxel-to-patient axes (`--orientation` and `--flip`, dasray/orientation.h), for files without
+//    them; code null keeps the current direction, flips apply after it, in order
 // Every field but "type" has a default; unknown fields are ignored. Sizes are clamped to
 // [kMinSide, kMaxSide]; wrong types, unknown modes or presets, bad numbers -> Error(argument).
 //
@@ -61,11 +64,17 @@ struct OpenRequest {
   std::string path;
 };
 
+struct OrientRequest {
+  std::string code;                // empty: keep the direction
+  std::vector<std::string> flips;  // "x", "y", "z"
+};
+
 struct ClientMessage {
-  std::string type;  // "view", "open", "slice" or "roi"
+  std::string type;  // "view", "open", "slice", "roi" or "orient"
   ViewRequest view;
   OpenRequest open;
   SliceRequest slice;  // "slice" and "roi"
+  OrientRequest orient;
 };
 
 // Parses one message; a field the message leaves out takes its value from `defaults` (the

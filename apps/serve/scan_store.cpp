@@ -6,6 +6,7 @@
 #include "dasray/error.h"
 #include "dasray/first_picture.h"
 #include "dasray/io.h"
+#include "dasray/orientation.h"
 #include "dasray/slice_stats.h"
 #include "slice_protocol.h"
 
@@ -36,6 +37,16 @@ std::shared_ptr<const ScanLabels> load_scan_labels(const std::filesystem::path& 
       for (std::int64_t x = 0; x < d.x; ++x) seen[std::size_t(out->labels.value_at(x, y, z))] = true;
   for (int l = 1; l < 65536; ++l)
     if (seen[std::size_t(l)]) out->present.push_back(l);
+  return out;
+}
+
+std::shared_ptr<const ScanLabels> carry_labels(const ScanLabels& from, const Volume& scan) {
+  auto out = std::make_shared<ScanLabels>();
+  out->name = from.name;
+  out->labels = from.labels;
+  out->on_scan_grid = labels_on_grid(from.labels, scan);
+  out->colors = from.colors;
+  out->present = from.present;
   return out;
 }
 
@@ -103,6 +114,7 @@ nlohmann::json scan_info(const LoadedScan& s) {
           {"spacing", {sp.x, sp.y, sp.z}},
           {"origin", {o.x, o.y, o.z}},
           {"direction", direction_columns(s.volume.direction())},
+          {"orientation", orientation_code(s.volume.direction())},
           {"value_min", s.volume.value_min()},
           {"value_max", s.volume.value_max()},
           {"default_preset", s.default_preset},

@@ -62,12 +62,14 @@ struct ScanExtras {
 // `scan`'s grid; throws Error naming the file for non-integer labels or a bad table.
 std::shared_ptr<const ScanLabels> load_scan_labels(const std::filesystem::path& file,
                                                    const std::filesystem::path& colors, const Volume& scan);
+// The same label map and colours carried onto another grid of the scan (a reoriented one).
+std::shared_ptr<const ScanLabels> carry_labels(const ScanLabels& labels, const Volume& scan);
 
 // Builds the gradient table and histogram for `volume`.
 std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, int id, double load_ms,
                                                const ScanExtras& extras = {});
 // {"id", "name", "dims", "spacing", "origin", "direction", "value_min", "value_max",
-//  "default_preset", "histogram", "slice_window", "units", "labels"}.
+//  "orientation", "default_preset", "histogram", "slice_window", "units", "labels"}.
 nlohmann::json scan_info(const LoadedScan& scan);
 
 class ScanStore {

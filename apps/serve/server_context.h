@@ -2,6 +2,7 @@
 // What every connection shares: the options, the scan being viewed, the render worker and
 // the loader of the scan the file picker asks for.
 #include <atomic>
+#include <functional>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -47,6 +48,10 @@ class ServerContext {
   // Starts loading `relative` (under --root) on the loader thread; throws Error(argument) when
   // there is no --root, the path is refused, or a load is already running.
   void open(const std::string& relative);
+  // Re-prepares the current scan with its direction set to `code` (empty: kept) and then the
+  // index axes `flips` reversed, on the loader thread (its labels carried onto the new grid);
+  // throws Error(argument) when no scan is loaded or a load is already running.
+  void reorient(const OrientRequest& request);
   // {"loading": path or null, "load_error": message or null}
   nlohmann::json load_state() const;
   void stop() {
@@ -62,6 +67,8 @@ class ServerContext {
   mutable std::mutex load_mutex_;
   std::string loading_, load_error_;
   std::thread loader_;
+  // Runs `load` (which returns the scan to show) on the loader thread, named `what` meanwhile.
+  void start_loading(const std::string& what, std::function<std::shared_ptr<const LoadedScan>(int id)> load);
 };
 
 }  // namespace dasray::serve

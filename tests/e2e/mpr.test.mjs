@@ -321,6 +321,30 @@ try {
       await ctx.close();
     }
   }
+  // Orientation: flipping i in the patient frame puts the left marker on the patient's right,
+  // the image left of the axial pane (the server re-prepares the scan).
+  const op = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await op.goto(`${server.url}#lbl=0`);
+  await slicesAfter(op);
+  await op.click('details:has([data-flip]) > summary');
+  await op.click('[data-flip="x"]');
+  await op.waitForFunction(() => document.getElementById('orient-now').textContent === 'now RPS', null, { timeout: 60000 }).catch(() => {});
+  const flippedSeq = await op.evaluate(() => window.dasray.seq);
+  await slicesAfter(op, flippedSeq - 3).catch(() => {});
+  await op.waitForTimeout(500);
+  const flipped = await op.evaluate(() => ({ info: document.getElementById('orient-now').textContent,
+    letters: window.dasray.panes.axial.letters() }));
+  const leftAfter = await op.evaluate(async () => {
+    // Where the bright marker is now: the mean column of the white pixels in the axial slice.
+    const pane = window.dasray.panes.axial, d = (await pane.pixels()).data, w = pane.header.width;
+    let sum = 0, n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] > 250) { sum += (i / 4) % w; n += 1; }
+    return n ? sum / n / w : NaN;
+  });
+  check(flipped.info === 'now RPS' && leftAfter < 0.4 && flipped.letters.right === 'L',
+    `flip i: the scan is ${flipped.info}, the marker moved to the image left (${leftAfter.toFixed(2)}), the right edge still reads ${flipped.letters.right}`);
+  await op.screenshot({ path: path.join(opt.out, 'mpr-6-flipped.png') });
+  await op.close();
   code = failed() ? 1 : 0;
 } catch (e) {
   console.log(`FAIL ${e.stack}`);
