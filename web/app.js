@@ -362,6 +362,19 @@ function fillSelect(select, values, current) {
   select.value = current;
 }
 
+// The preset menu grouped as a clinician looks for them: CT, MR, then the grey ramps and the
+// editable ones.
+function fillPresets(select, names, current) {
+  const group = (n) => (/^ct-/i.test(n) ? 'CT' : /^mr-/i.test(n) ? 'MR' : /^gray|^window$/.test(n) ? 'grey' : 'edit');
+  select.replaceChildren(...['CT', 'MR', 'grey', 'edit'].map((label) => {
+    const g = document.createElement('optgroup');
+    g.label = label;
+    g.append(...names.filter((n) => group(n) === label).map((n) => new Option(n, n)));
+    return g;
+  }).filter((g) => g.children.length));
+  select.value = current;
+}
+
 function syncControls() {
   $('preset').value = state.tf ? 'custom' : state.preset || (info && info.scan ? info.scan.default_preset : '');
   $('mode').value = state.mode;
@@ -557,7 +570,7 @@ async function loadInfo() {
   if (info.scan && !state.cross) state.cross = centreVoxelWorld(info.scan);
   fillLabelPanel($('labels-section'), info.scan && info.scan.labels, state, () => sliceChanged('labels', false));
   const presets = info.presets.map((p) => p.name).concat(['window', 'custom']);
-  fillSelect($('preset'), presets, state.preset);
+  fillPresets($('preset'), presets, state.preset);
   fillSelect($('mode'), info.modes, state.mode);
   fillSelect($('distance'), info.distances, state.distance);
   $('scan').parentElement.hidden = !info.file_picker;

@@ -68,7 +68,11 @@ try {
   check(Math.abs(az) > 10, `the azimuth followed the drag (${az.toFixed(1)} degrees)`);
   await shot('2-orbited');
 
-  // Preset menu.
+  // Preset menu, grouped.
+  const groups = await page.evaluate(() => [...document.querySelectorAll('#preset optgroup')].map((g) =>
+    `${g.label}:${[...g.children].map((o) => o.value).join(',')}`));
+  check(groups[0].startsWith('CT:ct-bone') && groups.some((g) => g.startsWith('MR:mr-')) &&
+    groups.at(-1) === 'edit:custom', `the preset menu is grouped (${groups.join(' | ')})`);
   await page.selectOption('#preset', 'ct-soft');
   seq = await stillAfter(seq);
   const soft = await thumb();
