@@ -36,6 +36,7 @@ export function createSlicePane(plane, el, app) {
   const pane = { plane, header: null, image: null, source: null, painted: -1, frames: [], roi: null,
     inFlight: null, wanted: false };
   let drag = null;
+  let rawCanvas = null;
   const encoding = sliceEncoding(location.hostname, location.hash);  // as the page was opened
 
   const position = () => dot(app.state.cross, PLANES[plane].axis);
@@ -66,14 +67,20 @@ export function createSlicePane(plane, el, app) {
     let image, source;
     if (header.format === 'raw') {
       image = rawImage(header, bytes);
-      source = new OffscreenCanvas(header.width, header.height);
-      source.getContext('2d').putImageData(image, 0, 0);
+      // One canvas per pane, reused while the slice size stays (a new one per step costs more
+      // than the copy). Only a newer slice is put in, so the one shown is never overwritten by
+      // an older one.
+      if (header.seq <= pane.painted) { pane.landed(header.seq); return; }
+      if (!rawCanvas || rawCanvas.width !== header.width || rawCanvas.height !== header.height)
+        rawCanvas = new OffscreenCanvas(header.width, header.height);
+      rawCanvas.getContext('2d').putImageData(image, 0, 0);
+      source = rawCanvas;
     } else {
       image = new Blob([bytes], { type: 'image/png' });
       source = await createImageBitmap(image);
     }
     if (header.seq > pane.painted) {
-      if (pane.source && pane.source.close) pane.source.close();
+      if (pane.source && pane.source.close && pane.source !== source) pane.source.close();
       Object.assign(pane, { header, image, source, painted: header.seq });
       const t1 = performance.now();
       pane.draw();
