@@ -469,7 +469,7 @@ function bindControls() {
   });
   new ResizeObserver(() => { request(false); drawOutlines(); }).observe(canvas);
   window.addEventListener('hashchange', () => {
-    state = parseHash(location.hash);
+    state = stateFromHash();
     if (!state.cross && info && info.scan) state.cross = centreVoxelWorld(info.scan);
     applyLayout();
     syncControls();
@@ -517,6 +517,14 @@ function download(blob, suffix) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
+// The state the URL names. A label map draws its surfaces in the fixed mode: a URL without a mode
+// opens in it.
+function stateFromHash() {
+  const s = parseHash(location.hash);
+  if (info && info.scan && info.scan.labels && !new URLSearchParams(location.hash.slice(1)).has('mode')) s.mode = 'fixed';
+  return s;
+}
+
 function savePng() {
   if (!lastStill) return message('no still frame yet');
   download(lastStill.blob, '');
@@ -561,9 +569,7 @@ async function loadInfo() {
     setServerInfo(info);
     setTfPointLimit(info.limits.max_tf_points);
     for (const id of ['d1', 'd2']) Object.assign($(id), { min: info.limits.d_min, max: info.limits.d_max });
-    state = parseHash(location.hash);
-    // A label map draws its surfaces in the fixed mode: open in it unless the URL says otherwise.
-    if (info.scan && info.scan.labels && !new URLSearchParams(location.hash.slice(1)).has('mode')) state.mode = 'fixed';
+    state = stateFromHash();
     drawOrientation($('orientation'), state.az, state.el);
     applyLayout();
   }
