@@ -8,6 +8,10 @@
 //    "tf":[[value, r, g, b, opacity], ...], "iso":T|null, "d1":..., "d2":..., "step":...,
 //    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
 //   {"type":"open", "path":"relative/to/root"}
+//   {"type":"slice", ...} and {"type":"roi", ...}: the slice panes (slice_protocol.h)
+//   {"type":"orient", "code":"RAS"|null, "flips":["x", ...]}: set or correct the scan's
+//    voxel-to-patient axes (`--orientation` and `--flip`, dasray/orientation.h), for files without
+//    them; code null keeps the current direction, flips apply after it, in order
 // Every field but "type" has a default; unknown fields are ignored. Sizes are clamped to
 // [kMinSide, kMaxSide]; wrong types, unknown modes or presets, bad numbers -> Error(argument).
 //
@@ -24,6 +28,7 @@
 #include "dasray/view_presets.h"
 #include "dasray/transfer_function.h"
 #include "dasray/volume.h"
+#include "slice_protocol.h"
 
 namespace dasray::serve {
 
@@ -52,16 +57,24 @@ struct ViewRequest {
   std::string distance = "none";                   // a name of kDistanceFunctionNames
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;
+  LabelView labels;  // the label map's surfaces (fixed mode), when the server has one
 };
 
 struct OpenRequest {
   std::string path;
 };
 
+struct OrientRequest {
+  std::string code;                // empty: keep the direction
+  std::vector<std::string> flips;  // "x", "y", "z"
+};
+
 struct ClientMessage {
-  std::string type;  // "view" or "open"
+  std::string type;  // "view", "open", "slice", "roi" or "orient"
   ViewRequest view;
   OpenRequest open;
+  SliceRequest slice;  // "slice" and "roi"
+  OrientRequest orient;
 };
 
 // Parses one message; a field the message leaves out takes its value from `defaults` (the

@@ -22,7 +22,7 @@ let code = 1;
 try {
   const page = await browser.newPage({ viewport: { width: 640, height: 480 }, acceptDownloads: true });
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
-  await page.goto(server.url);
+  await page.goto(`${server.url}#layout=3d`);  // the 3D view alone (the slice panes: mpr.test.mjs)
 
   // Resolves with the canvas once a still frame newer than `after` is painted.
   const stillAfter = async (after) => {
@@ -68,7 +68,11 @@ try {
   check(Math.abs(az) > 10, `the azimuth followed the drag (${az.toFixed(1)} degrees)`);
   await shot('2-orbited');
 
-  // Preset menu.
+  // Preset menu, grouped.
+  const groups = await page.evaluate(() => [...document.querySelectorAll('#preset optgroup')].map((g) =>
+    `${g.label}:${[...g.children].map((o) => o.value).join(',')}`));
+  check(groups[0].startsWith('CT:ct-bone') && groups.some((g) => g.startsWith('MR:mr-')) &&
+    groups.at(-1) === 'edit:custom', `the preset menu is grouped (${groups.join(' | ')})`);
   await page.selectOption('#preset', 'ct-soft');
   seq = await stillAfter(seq);
   const soft = await thumb();
@@ -133,6 +137,24 @@ try {
   await page.mouse.wheel(0, -100);
   const zoom = await page.evaluate(() => window.dasray.tfEditor.zoom);
   check(zoom === 4 && (await page.inputValue('#tf-zoom')) === '4', `the wheel zoomed the opacity axis to ${zoom}x`);
+  seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
+
+  // Shift-drag slides the whole curve along the value axis (Slicer's "shift"); a point's colour
+  // can be picked.
+  const unshifted = await page.evaluate(() => window.dasray.tfEditor.points.map((p) => p[0]));
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + box.width * 0.3, box.y + box.height * 0.5);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.5, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const shifted = await page.evaluate(() => window.dasray.state.tf.map((p) => p[0]));
+  const deltas = shifted.map((v, i) => v - unshifted[i]);
+  check(deltas.length === unshifted.length && deltas[0] > 1 && deltas.every((d) => Math.abs(d - deltas[0]) < 1e-6),
+    `shift-drag slid every point by the same ${deltas[0]?.toFixed(1)} along the value axis`);
+  await page.evaluate(() => window.dasray.tfEditor.pickColor(0, '#ff0000'));
+  const picked = await page.evaluate(() => window.dasray.state.tf[0].slice(1, 4));
+  check(picked[0] === 1 && picked[1] === 0 && picked[2] === 0, `the colour picker set point 0 to ${picked}`);
   seq = await stillAfter(await page.evaluate(() => window.dasray.seq) - 1);
 
   // Resize: the next still frame has the new canvas size.
