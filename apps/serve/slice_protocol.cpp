@@ -53,7 +53,8 @@ SliceRequest parse_slice_request(const json& j, bool with_roi) {
   r.slab_mode = text(j, "slab_mode", r.slab_mode);
   parse_slab_mode(r.slab_mode, "'slab_mode'");
   r.filter = text(j, "filter", r.filter);
-  parse_filter(r.filter, "'filter'");
+  if (parse_filter(r.filter, "'filter'") == Filter::cubic)
+    throw Error(ErrorKind::argument, "'filter' 'cubic': slices are trilinear or nearest (cubic renders in 3D only)");
   r.encoding = text(j, "encoding", r.encoding);
   one_of(r.encoding, {"png", "raw"}, "encoding");
   r.labels = parse_label_view(j);
