@@ -172,10 +172,7 @@ class BoundedControl {
   void load(int l, int i) {
     BoundedLanes& s = *s_;
     s.ray[l] = i;
-    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
-    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
-    s.t1[l] = batch_.t1[i];
-    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
+    take_ray_path(batch_, i, l, s_);
     s.inverse[l] = RayInverse(ray(l));
     s.bound_ray[l] = BoundRay({s.dx[l] * vox_, s.dy[l] * vox_, s.dz[l] * vox_});
     s.done[l] = s.opaque[l] = 0;
@@ -190,14 +187,7 @@ class BoundedControl {
       ++out_->samples;
     }
   }
-  void finish(int l) {
-    BoundedLanes& s = *s_;
-    const int i = s.ray[l];
-    out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l], out_->a[i] = s.a[l];
-    out_->depth_mm[i] = s.depth[l];
-    if (s.opaque[l]) ++out_->terminated_early;
-    s.ray[l] = -1;
-  }
+  void finish(int l) { hand_back_ray(l, s_, out_); }
   void idle(int l) {
     BoundedLanes& s = *s_;
     s.ray[l] = -1;

@@ -120,10 +120,7 @@ class DasControl {
   void load(int l, int i) {
     DasLanes& s = *s_;
     s.ray[l] = i;
-    s.ox[l] = batch_.ox[i], s.oy[l] = batch_.oy[i], s.oz[l] = batch_.oz[i];
-    s.dx[l] = batch_.dx[i], s.dy[l] = batch_.dy[i], s.dz[l] = batch_.dz[i];
-    s.t1[l] = batch_.t1[i];
-    s.vx[l] = batch_.vx[i], s.vy[l] = batch_.vy[i], s.vz[l] = batch_.vz[i];
+    take_ray_path(batch_, i, l, s_);
     const RayInverse inverse(ray(l));
     s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
     s.t[l] = min_of(batch_.t0[i] + batch_.offset[i] * ctx_.das_d1_mm, s.t1[l]);
@@ -137,14 +134,7 @@ class DasControl {
     s.tau[l] = s.r[l] = s.g[l] = s.b[l] = s.a[l] = 0.0f;
     s.depth[l] = INFINITY;
   }
-  void finish(int l) {
-    DasLanes& s = *s_;
-    const int i = s.ray[l];
-    out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l], out_->a[i] = s.a[l];
-    out_->depth_mm[i] = s.depth[l];
-    if (s.opaque[l]) ++out_->terminated_early;
-    s.ray[l] = -1;
-  }
+  void finish(int l) { hand_back_ray(l, s_, out_); }
   void idle(int l) {
     DasLanes& s = *s_;
     s.ray[l] = -1;

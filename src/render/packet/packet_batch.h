@@ -38,16 +38,35 @@ struct BatchOut {
   std::int64_t lane_steps = 0, busy_lane_steps = 0;  // lane utilisation = busy / lane_steps
 };
 
-// Copies ray i of `batch` into lane l of a lane-state struct with the batch's field names
-// (ox..vz, t0, t1, off) and the per-lane RayInverse (ix, iy, iz) of the cell walk.
+// Copies ray i's path of `batch` into lane l of a lane-state struct with the batch's field
+// names: origin and direction (ox..dz), exit t1 and view vector (vx..vz).
 template <class Lanes>
-void take_ray(const RayBatch& batch, int i, int l, Lanes* s) {
+void take_ray_path(const RayBatch& batch, int i, int l, Lanes* s) {
   s->ox[l] = batch.ox[i], s->oy[l] = batch.oy[i], s->oz[l] = batch.oz[i];
   s->dx[l] = batch.dx[i], s->dy[l] = batch.dy[i], s->dz[l] = batch.dz[i];
-  s->t0[l] = batch.t0[i], s->t1[l] = batch.t1[i], s->off[l] = batch.offset[i];
+  s->t1[l] = batch.t1[i];
   s->vx[l] = batch.vx[i], s->vy[l] = batch.vy[i], s->vz[l] = batch.vz[i];
+}
+
+// take_ray_path() plus the fixed-step lattice's t0 and offset and the per-lane RayInverse
+// (ix, iy, iz) of the cell walk.
+template <class Lanes>
+void take_ray(const RayBatch& batch, int i, int l, Lanes* s) {
+  take_ray_path(batch, i, l, s);
+  s->t0[l] = batch.t0[i], s->off[l] = batch.offset[i];
   const RayInverse inverse(IndexRay{{s->ox[l], s->oy[l], s->oz[l]}, {s->dx[l], s->dy[l], s->dz[l]}});
   s->ix[l] = inverse.inv.x, s->iy[l] = inverse.inv.y, s->iz[l] = inverse.inv.z;
+}
+
+// A DAS lane (paper or bounded rule) hands its ray's colour, depth and early termination back
+// to the batch's output and frees itself.
+template <class Lanes>
+void hand_back_ray(int l, Lanes* s, BatchOut* out) {
+  const int i = s->ray[l];
+  out->r[i] = s->r[l], out->g[i] = s->g[l], out->b[i] = s->b[l], out->a[i] = s->a[l];
+  out->depth_mm[i] = s->depth[l];
+  if (s->opaque[l]) ++out->terminated_early;
+  s->ray[l] = -1;
 }
 
 // Everything a fixed-step march reads that is the same for every ray of a render.
