@@ -256,8 +256,10 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
       VF alpha = hn::GatherIndex(df, ctx.nominal_alpha.data(), entry);
       const MF short_segment = hn::AndNot(hn::Eq(len, dt), draw);
       if (!hn::AllFalse(df, short_segment)) {  // the clipped last segment: exp, per lane
-        alignas(64) float al[kMaxLanes], sg[kMaxLanes], ln[kMaxLanes];
-        alignas(64) std::int32_t is_short[kMaxLanes];
+        // Zeroed only so GCC sees every lane written (the stores fill W of kMaxLanes); this
+        // runs once a ray, at its clipped last segment.
+        alignas(64) float al[kMaxLanes] = {}, sg[kMaxLanes] = {}, ln[kMaxLanes] = {};
+        alignas(64) std::int32_t is_short[kMaxLanes] = {};
         hn::Store(alpha, df, al);
         hn::Store(sigma, df, sg);
         hn::Store(len, df, ln);
