@@ -14,6 +14,7 @@
 #include "dasray/names.h"
 #include "dasray/phantom.h"
 #include "dasray/render.h"
+#include "packet_test_support.h"
 #include "test_support.h"
 
 namespace dasray {
@@ -82,22 +83,7 @@ bool expect_same_as_scalar(const Volume& v, const TransferFunction& tf, const Re
   const RenderResult packet = render(v, tf, p);
   set_packet_core(false);
   const RenderResult scalar = render(v, tf, p);
-  if (scalar.stats.samples > 0) {
-    EXPECT_GT(packet.stats.packet_lane_steps, 0) << what << ": the packet core did not run";
-  }
-  EXPECT_EQ(packet.stats.samples, scalar.stats.samples) << what;
-  EXPECT_EQ(packet.stats.rays, scalar.stats.rays) << what;
-  EXPECT_EQ(packet.stats.terminated_early, scalar.stats.terminated_early) << what;
-  EXPECT_EQ(packet.stats.bisection_iterations, scalar.stats.bisection_iterations) << what;
-  EXPECT_EQ(packet.depth_mm, scalar.depth_mm) << what;
-  std::size_t differ = 0;
-  float worst = 0;
-  for (std::size_t i = 0; i < packet.image.pixels.size(); ++i) {
-    const float d = std::fabs(packet.image.pixels[i] - scalar.image.pixels[i]);
-    differ += d != 0;
-    worst = std::max(worst, d);
-  }
-  EXPECT_EQ(differ, 0u) << what << ": " << differ << " channels differ, worst by " << worst;
+  test::expect_packet_equals_scalar(packet, scalar, what);
   return scalar.stats.samples > 0;
 }
 

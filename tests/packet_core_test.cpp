@@ -12,6 +12,7 @@
 
 #include "dasray/phantom.h"
 #include "dasray/render.h"
+#include "packet_test_support.h"
 
 namespace dasray {
 namespace {
@@ -87,24 +88,7 @@ RenderParams random_params(std::mt19937& rng, const Volume& v) {
 }
 
 void expect_same(const RenderResult& packet, const RenderResult& scalar, const std::string& what) {
-  if (scalar.stats.samples > 0) {
-    EXPECT_GT(packet.stats.packet_lane_steps, 0) << what << ": the packet core did not run";
-  }
-  EXPECT_EQ(scalar.stats.packet_lane_steps, 0) << what;
-  EXPECT_EQ(packet.stats.samples, scalar.stats.samples) << what;
-  EXPECT_EQ(packet.stats.rays, scalar.stats.rays) << what;
-  EXPECT_EQ(packet.stats.terminated_early, scalar.stats.terminated_early) << what;
-  EXPECT_EQ(packet.stats.bisection_iterations, scalar.stats.bisection_iterations) << what;
-  EXPECT_EQ(packet.depth_mm, scalar.depth_mm) << what;
-  ASSERT_EQ(packet.image.pixels.size(), scalar.image.pixels.size());
-  std::size_t differ = 0;
-  float worst = 0;
-  for (std::size_t i = 0; i < packet.image.pixels.size(); ++i) {
-    const float d = std::fabs(packet.image.pixels[i] - scalar.image.pixels[i]);
-    differ += d != 0;
-    worst = std::max(worst, d);
-  }
-  EXPECT_EQ(differ, 0u) << what << ": " << differ << " channels differ, worst by " << worst;
+  test::expect_packet_equals_scalar(packet, scalar, what);
 }
 
 void compare_random_views(const char* target, int expected_lanes) {
