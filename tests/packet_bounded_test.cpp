@@ -20,12 +20,7 @@
 namespace dasray {
 namespace {
 
-struct Restore {
-  ~Restore() {
-    set_packet_core(true);
-    set_packet_target("auto");
-  }
-};
+using test::Restore;
 
 // Two overlapping balls with a soft rim and a speckled core: flat air, sharp edges, ramps and
 // thin features, on a grid of the given type (uint8 scaled into 0..255).

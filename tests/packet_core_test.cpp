@@ -17,12 +17,7 @@
 namespace dasray {
 namespace {
 
-struct Restore {
-  ~Restore() {
-    set_packet_core(true);
-    set_packet_target("auto");
-  }
-};
+using test::Restore;
 
 // Noise plus a smooth blob, so the field has sharp and flat parts, empty cells and occupied ones.
 Volume noisy_volume(ScalarType type, Dims dims, std::uint32_t seed) {

@@ -11,6 +11,14 @@
 
 namespace dasray::test {
 
+// Puts the packet core back on, at its automatic target, when a test that changed either ends.
+struct Restore {
+  ~Restore() {
+    set_packet_core(true);
+    set_packet_target("auto");
+  }
+};
+
 inline void expect_packet_equals_scalar(const RenderResult& packet, const RenderResult& scalar,
                                         const std::string& what) {
   if (scalar.stats.samples > 0) {
