@@ -1,6 +1,6 @@
 // Frame times of the issue-7 targets: a CT head at 512x512, ct-bone, shading on, over a
 // rotating set of 12 views, with the per-render preprocessing (gradient table, macrocell
-// grid) kept as a viewer keeps it. The volume is DASRAY_BENCH_VOLUME (any readable file,
+// grid) prepared once, as a viewer keeps it. The volume is DASRAY_BENCH_VOLUME (any readable file,
 // e.g. the Cranium CT resampled with `dasray convert --resample 256,256,256`), or the
 // Shepp–Logan phantom with a visible note.
 //
@@ -15,36 +15,31 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "dasray/gradient_table.h"
 #include "dasray/io.h"
-#include "dasray/macrocell_grid.h"
 #include "dasray/phantom.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 
 using namespace dasray;
 
 namespace {
 
-struct Scene {
-  Volume volume;
-  GradientTable gradients;  // exact int16 x 3
-  GradientTable compact;    // the compact 3-byte codes (the default)
-  MacrocellGrid cells;
-};
-
-const Scene& scene() {
-  static const Scene s = [] {
-    Scene sc;
+// The volume prepared once, with both gradient formats and the macrocells built before any
+// timed frame, as a viewer keeps them.
+const PreparedVolume& scene() {
+  static const PreparedVolume s = [] {
+    Volume volume;
     if (const char* path = std::getenv("DASRAY_BENCH_VOLUME")) {
-      sc.volume = read_volume(path);
+      volume = read_volume(path);
     } else {
       std::fprintf(stderr, "frame_bench: DASRAY_BENCH_VOLUME not set; using the 256^3 Shepp-Logan phantom\n");
-      sc.volume = make_shepp_logan(256);
+      volume = make_shepp_logan(256);
     }
-    sc.gradients = GradientTable(sc.volume, GradientFormat::exact);
-    sc.compact = GradientTable(sc.volume, GradientFormat::compact);
-    sc.cells = MacrocellGrid(sc.volume);
-    return sc;
+    PreparedVolume prepared(std::move(volume));
+    prepared.gradients(GradientFormat::exact);
+    prepared.gradients(GradientFormat::compact);
+    prepared.macrocells();
+    return prepared;
   }();
   return s;
 }
@@ -62,8 +57,8 @@ double process_cpu_seconds() {
 // table; 2: the compact 3-byte table, render()'s default). The packet core runs only what it knows
 // (fixed, mip, iso, das, das-iso); other cases take the per-ray path whatever this says.
 void BM_Frame(benchmark::State& state) {
-  const Scene& s = scene();
-  const TransferFunction tf = make_preset("ct-bone", s.volume);
+  const PreparedVolume& s = scene();
+  const TransferFunction tf = make_preset("ct-bone", s.volume());
   RenderParams p;
   p.mode = static_cast<RenderMode>(state.range(0));
   p.step_voxels = double(state.range(1)) / 100.0;
@@ -74,6 +69,7 @@ void BM_Frame(benchmark::State& state) {
   set_packet_core(state.range(5) >= 2);
   if (state.range(5) == 3 && !set_packet_target("avx2")) state.SkipWithError("no AVX2");
   p.shade_from_table = state.range(6) != 0;
+  p.exact_gradients = state.range(6) != 2;  // DAS steps with the exact table when not shading from one
   std::int64_t samples = 0, frames = 0, lane_steps = 0, busy_lane_steps = 0;
   double cpu = 0;
   std::vector<double> frame_ms;
@@ -82,7 +78,7 @@ void BM_Frame(benchmark::State& state) {
     p.camera.elevation_deg = 15.0;
     const double c0 = process_cpu_seconds();
     const auto w0 = std::chrono::steady_clock::now();
-    const RenderResult r = render(s.volume, tf, p, state.range(6) == 2 ? &s.compact : &s.gradients, &s.cells);
+    const RenderResult r = render(s, tf, p);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     cpu += process_cpu_seconds() - c0;
     samples += r.stats.samples;

@@ -6,6 +6,7 @@
 
 #include "dasray/gradient_table.h"
 #include "dasray/phantom.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 
 using namespace dasray;
@@ -47,7 +48,8 @@ static void BM_GradientTable(benchmark::State& state) {
 BENCHMARK(BM_GradientTable)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Args: phantom size, step x 100, mode (0 fixed, 1 mip, 2 iso, 3 das, 4 das-iso), threads.
-// DAS renders reuse one gradient table, as an interactive viewer would.
+// DAS renders reuse one prepared volume (gradient table, macrocells), as an interactive viewer
+// would; the others prepare theirs in each render.
 static void BM_Render(benchmark::State& state) {
   const Volume& v = phantom(static_cast<int>(state.range(0)));
   const TransferFunction tf = make_preset("ct-bone", v);
@@ -59,10 +61,12 @@ static void BM_Render(benchmark::State& state) {
   p.camera.azimuth_deg = 30;
   p.camera.elevation_deg = 20;
   p.isovalue = 150;
-  const GradientTable gradients = p.mode >= RenderMode::das ? GradientTable(v) : GradientTable();
+  const bool keep = p.mode >= RenderMode::das;
+  const PreparedVolume prepared = PreparedVolume::borrow(v);
+  if (keep) prepared.gradients();
   std::int64_t samples = 0, rays = 0;
   for (auto _ : state) {
-    const RenderResult r = render(v, tf, p, p.mode >= RenderMode::das ? &gradients : nullptr);
+    const RenderResult r = keep ? render(prepared, tf, p) : render(v, tf, p);
     samples += r.stats.samples;
     rays += r.stats.rays;
   }

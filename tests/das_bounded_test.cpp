@@ -8,6 +8,7 @@
 #include <random>
 
 #include "dasray/das_bounds.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/io.h"
 #include "dasray/phantom.h"
 #include "dasray/preintegration.h"
@@ -239,18 +240,18 @@ TEST(DasBoundedRule, RejectsABadTolerance) {
   EXPECT_THROW(parse_das_rule("sometimes"), Error);
 }
 
-TEST(DasBoundedRule, ACachedBoundGridGivesTheSameImage) {
+TEST(DasBoundedRule, APreparedVolumeKeepsItsBoundGridAndGivesTheSameImage) {
   const Volume v = make_shepp_logan(48);
   const TransferFunction tf = phantom_scene().tf;
   RenderParams p;
   p.mode = RenderMode::das;
   p.das.rule = DasRule::bounded;
   p.width = p.height = 40;
-  const DasBoundGrid bounds(v);
+  const PreparedVolume prepared = PreparedVolume::borrow(v);
   const RenderResult built = render(v, tf, p);
-  const RenderResult cached = render(v, tf, p, nullptr, nullptr, &bounds);
-  EXPECT_EQ(built.image.pixels, cached.image.pixels);
-  EXPECT_EQ(built.stats.samples, cached.stats.samples);
-  const DasBoundGrid other(make_shepp_logan(32));
-  EXPECT_THROW(render(v, tf, p, nullptr, nullptr, &other), Error);
+  const RenderResult first = render(prepared, tf, p), kept = render(prepared, tf, p);
+  EXPECT_EQ(built.image.pixels, first.image.pixels);
+  EXPECT_EQ(built.image.pixels, kept.image.pixels);
+  EXPECT_EQ(built.stats.samples, kept.stats.samples);
+  EXPECT_EQ(prepared.times_built(PreparedPart::das_bounds), 1);
 }

@@ -8,6 +8,7 @@
 #include "dasray/das.h"
 #include "dasray/gradient_table.h"
 #include "dasray/phantom.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "render_test_support.h"
 
@@ -111,7 +112,7 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
   const int n = 128;
   const double radius = 56;
   const Volume v = make_sphere_distance(n, radius);
-  const GradientTable gradients(v);
+  const PreparedVolume prepared = PreparedVolume::borrow(v);  // one gradient table for every D2
   const TransferFunction tf({{-1, {1, 1, 1, 1}}, {1, {1, 1, 1, 1}}});
   for (float d2 : {1.0f, 2.0f, 4.0f}) {
     RenderParams p;
@@ -121,7 +122,7 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
     p.isovalue = 0;
     p.das.d2 = d2;
     p.das.epsilon = 0.001f;
-    const RenderResult r = render(v, tf, p, &gradients);
+    const RenderResult r = render(prepared, tf, p);
     const test::DepthError e = test::centred_sphere_depth_error(r, p, v, radius);
     EXPECT_GT(e.checked, 1000);
     EXPECT_LT(e.worst, 0.01) << "D2 = " << d2;

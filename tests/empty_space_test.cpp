@@ -154,10 +154,3 @@ TEST(EmptySpaceSkipping, SafeDasKeepsTheQualityOfThePapersRule) {
   EXPECT_LT(safe.stats.samples, paper.stats.samples);
 }
 
-TEST(EmptySpaceSkipping, RejectsAGridOfOtherDims) {
-  const Volume a = make_constant({16, 16, 16}, 0.0), b = make_constant({16, 16, 24}, 0.0);
-  const MacrocellGrid grid(b);
-  RenderParams p;
-  p.width = p.height = 8;
-  EXPECT_THROW(render(a, step_tf(1), p, nullptr, &grid), Error);
-}

@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "dasray/gradient_table.h"
 #include "dasray/phantom.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/smooth.h"
 #include "render_test_support.h"
@@ -49,8 +51,8 @@ TEST(SmoothGradients, MarschnerLobbWithThickSlices) {
   std::printf("Marschner-Lobb, z spacing 2x: trilinear %.2f dB", plain);
   double best = 0;
   for (double sigma : {0.5, 0.75, 1.0}) {
-    const GradientTable smooth(gaussian_smoothed(v, sigma * v.spacing_mm().z));
-    const double psnr = test::psnr_rgb8(render(v, tf, p, &smooth).image, reference);
+    const auto smooth = std::make_shared<const GradientTable>(gaussian_smoothed(v, sigma * v.spacing_mm().z));
+    const double psnr = test::psnr_rgb8(render(PreparedVolume::borrow(v).with_gradients(smooth), tf, p).image, reference);
     std::printf(", smoothed sigma %.2f slice %.2f dB", sigma, psnr);
     best = std::max(best, psnr);
   }

@@ -5,16 +5,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "dasray/das_bounds.h"
 #include "dasray/error.h"
-#include "dasray/gradient_table.h"
-#include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/image.h"
 #include "dasray/metrics.h"
 #include "metric_names.h"
@@ -139,13 +138,13 @@ json no_reference_json(const GrayImage& image) {
   return j;
 }
 
+// A dataset's volume, prepared once (prepared_volume.h): the gradient table, macrocells and
+// DAS block bounds are built and timed here, outside the timed renders; the parts only some
+// configs need (the exact table, cubic coefficients) by their first, warm-up, render.
 struct Prepared {
-  const BenchDataset* dataset;
-  Volume volume;
+  const BenchDataset* dataset = nullptr;
+  std::optional<PreparedVolume> volume;
   TransferFunction tf;
-  GradientTable gradients;
-  MacrocellGrid cells;
-  DasBoundGrid das_bounds;  // the bounded DAS rule's block bounds, built once like the gradients
   double macrocell_ms = 0, das_bounds_ms = 0;
   double load_ms = 0, gradient_table_ms = 0;
 };
@@ -190,16 +189,15 @@ struct ConfigRun {
 
 // One render of `run`; a timed one records its stage times, CPU time and peak memory.
 void render_once(ConfigRun& run, const Prepared& data, bool timed) {
-  const GradientTable* table = data.gradients.empty() ? nullptr : &data.gradients;
   run.last = RenderResult{};  // free the last image first, so the peak is this render's
   if (!timed) {
-    run.last = render(data.volume, data.tf, run.params, table, &data.cells, &data.das_bounds);
+    run.last = render(*data.volume, data.tf, run.params);
     return;
   }
   run.memory_known = reset_peak_memory() && run.memory_known;
   const double resident_before = resident_memory_mib();
   const double cpu_start = process_cpu_ms();
-  run.last = render(data.volume, data.tf, run.params, table, &data.cells, &data.das_bounds);
+  run.last = render(*data.volume, data.tf, run.params);
   run.cpu_ms.push_back(process_cpu_ms() - cpu_start);
   run.times.push_back(run.last.stats.times);
   const double peak = peak_memory_mib();
@@ -266,17 +264,17 @@ void prepare(Prepared& data, const BenchDataset& d) {
   source.phantom = d.phantom;
   source.phantom_size = d.phantom_size;
   const auto load_start = Clock::now();
-  data.volume = source.load();
+  data.volume.emplace(source.load());
   data.load_ms = ms_since(load_start);
-  data.tf = choose_transfer_function(d.tf, data.volume);
+  data.tf = choose_transfer_function(d.tf, data.volume->volume());
   const auto table_start = Clock::now();
-  data.gradients = GradientTable(data.volume);
+  data.volume->gradients();
   data.gradient_table_ms = ms_since(table_start);
   const auto cells_start = Clock::now();
-  data.cells = MacrocellGrid(data.volume);
+  data.volume->macrocells();
   data.macrocell_ms = ms_since(cells_start);
   const auto bounds_start = Clock::now();
-  data.das_bounds = DasBoundGrid(data.volume);
+  data.volume->das_bounds();
   data.das_bounds_ms = ms_since(bounds_start);
 }
 
@@ -286,7 +284,7 @@ json dataset_json(const BenchDataset& d, const Prepared* data) {
     j["skipped"] = true;
     return j;
   }
-  const Volume& v = data->volume;
+  const Volume& v = data->volume->volume();
   j["skipped"] = false;
   j["dims"] = {v.dims().x, v.dims().y, v.dims().z};
   j["spacing_mm"] = {v.spacing_mm().x, v.spacing_mm().y, v.spacing_mm().z};
@@ -294,7 +292,7 @@ json dataset_json(const BenchDataset& d, const Prepared* data) {
   j["transfer_function"] = data->tf.name();
   j["load_ms"] = data->load_ms;
   j["gradient_table_ms"] = data->gradient_table_ms;
-  j["gradient_table_mib"] = double(data->gradients.bytes()) / (1024.0 * 1024.0);
+  j["gradient_table_mib"] = double(data->volume->gradients().bytes()) / (1024.0 * 1024.0);
   j["macrocell_grid_ms"] = data->macrocell_ms;
   j["das_bound_grid_ms"] = data->das_bounds_ms;
   return j;
@@ -339,7 +337,8 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
   json runs = json::array();
   for (const std::size_t index : present) {
     const BenchDataset* d = &spec.datasets[index];
-    Prepared data{d, {}, {}, {}, {}, {}, 0, 0, 0, 0};
+    Prepared data;
+    data.dataset = d;
     prepare(data, *d);
     datasets[index] = dataset_json(*d, &data);
     for (const BenchView& view : spec.views) {
@@ -350,7 +349,7 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
 
       progress.begin(prefix + "reference");
       const RenderParams ref_params = params_for(spec.reference, spec, *d, view);
-      const RenderResult ref = render(data.volume, data.tf, ref_params, &data.gradients, &data.cells);
+      const RenderResult ref = render(*data.volume, data.tf, ref_params);
       const Image8 ref_rgb = to_rgb8(ref.image);
       write_png(images / "reference.png", ref_rgb);
       const GrayImage ref_gray = to_gray(ref_rgb);

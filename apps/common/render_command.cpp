@@ -21,6 +21,7 @@
 #include "dasray/image.h"
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/smooth.h"
 #include "dasray/render.h"
 #include "render_job.h"
@@ -133,10 +134,10 @@ void prepare_params(RenderOptions& o) {
 // What `dasray render` decides once the volume is known: a clinical preset's shading and blend
 // mode, the first-picture defaults, the view of a thin scan, framing to the content, smoothed
 // gradients. Shared with the Python module, so both make the same picture of the same options.
-// `cells`: the volume's macrocell grid when the caller keeps one (built here when null and needed).
-RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const Volume& volume,
-                             const MedicalInfo* medical, std::shared_ptr<const MacrocellGrid> cells,
-                             const std::function<void(const std::string&)>& note) {
+// Framing to the content uses (and builds, the first time) the prepared volume's macrocell grid.
+RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const PreparedVolume& prepared,
+                             const MedicalInfo* medical, const std::function<void(const std::string&)>& note) {
+  const Volume& volume = prepared.volume();
   RenderDecision d;
   d.params = start;
   RenderParams& p = d.params;
@@ -172,10 +173,9 @@ RenderDecision decide_render(RenderOptions& o, const RenderParams& start, const 
     if (!why.empty()) note(why);
   }
   if (o.fit == "content" && !p.enhance) {
-    d.cells = cells ? std::move(cells) : std::make_shared<const MacrocellGrid>(volume);
     const double iso = std::isnan(p.isovalue) ? tf.first_opaque_value() : p.isovalue;
     std::vector<Vec3> points;
-    const std::optional<Box> visible = visible_index_box(volume, *d.cells, tf, p.mode, iso, p.crop, &points);
+    const std::optional<Box> visible = visible_index_box(volume, prepared.macrocells(), tf, p.mode, iso, p.crop, &points);
     p.camera = visible ? fit_camera_to_points(p.camera, volume, points, width, height)
                        : fit_camera_to_box(p.camera, volume, crop_index_box(volume, p.crop), width, height);
   } else if (p.crop) {
@@ -222,11 +222,12 @@ int run_render(RenderOptions& o, const RenderRunner& runner) {
   const Volume volume = o.source.load(&medical);
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
-  const RenderDecision d = decide_render(o, o.params, volume, &medical, nullptr, note);
+  const PreparedVolume prepared = PreparedVolume::borrow(volume);
+  const RenderDecision d = decide_render(o, o.params, prepared, &medical, note);
   const LabelRender labelled = o.labels.prepare(volume, d.params, d.tf, o.json);
   const TransferFunction& tf = labelled.tf;
   const RenderParams& p = labelled.params;
-  const RenderResult result = render(volume, tf, p, d.smooth_gradients.get(), d.cells.get());
+  const RenderResult result = render(prepared.with_gradients(d.smooth_gradients), tf, p);
   const bool empty = image_is_empty(result.image);
   if (empty)
     std::fprintf(stderr, "dasray: warning: the image is empty: %s%s\n",
@@ -358,9 +359,9 @@ RenderRequest parse_render_request(std::vector<std::string> args) {
   app.parse(args);
   note_what_was_given(app, o.get());
   prepare_params(*o);
-  auto decide = [o](const RenderParams& start, const Volume& volume, const MedicalInfo* medical,
-                    std::shared_ptr<const MacrocellGrid> cells, std::vector<std::string>* notes) {
-    return decide_render(*o, start, volume, medical, std::move(cells), [notes](const std::string& line) {
+  auto decide = [o](const RenderParams& start, const PreparedVolume& volume, const MedicalInfo* medical,
+                    std::vector<std::string>* notes) {
+    return decide_render(*o, start, volume, medical, [notes](const std::string& line) {
       if (notes) notes->push_back(line);
     });
   };

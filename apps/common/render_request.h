@@ -9,7 +9,7 @@
 
 #include "dasray/gradient_table.h"
 #include "dasray/io_medical.h"
-#include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/transfer_function.h"
 #include "render_settings.h"
@@ -22,18 +22,18 @@ namespace dasray::cli {
 struct RenderDecision {
   RenderParams params;
   TransferFunction tf;
-  std::shared_ptr<const MacrocellGrid> cells;             // built for content framing; may be null
-  std::shared_ptr<const GradientTable> smooth_gradients;  // --smooth-gradients; null: none
+  // --smooth-gradients; null: none. Render with prepared.with_gradients(smooth_gradients).
+  std::shared_ptr<const GradientTable> smooth_gradients;
 };
 
 struct RenderRequest {
   RenderParams params;
   TransferChoice tf;
   // The render command's decisions for `volume`, starting from `start` (params as the caller
-  // adjusted them; `medical` may be null). `cells`, when the caller keeps the volume's grid, is
-  // used instead of building one; the lines it would print go to `notes` when given.
-  std::function<RenderDecision(const RenderParams& start, const Volume& volume, const MedicalInfo* medical,
-                               std::shared_ptr<const MacrocellGrid> cells, std::vector<std::string>* notes)>
+  // adjusted them; `medical` may be null). Content framing builds (once) and reads the prepared
+  // volume's macrocell grid; the lines it would print go to `notes` when given.
+  std::function<RenderDecision(const RenderParams& start, const PreparedVolume& volume, const MedicalInfo* medical,
+                               std::vector<std::string>* notes)>
       decide;
 };
 

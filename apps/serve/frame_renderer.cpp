@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "frame_encoder.h"
 
@@ -48,7 +49,7 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
     scene = scan.labels->scene_for(label_colors_for(scan.labels->colors, view.labels));
     p.labels = scene.get();
   }
-  const RenderResult r = render(scan.volume, tf, p, &scan.gradients, &scan.cells);
+  const RenderResult r = render(*scan.prepared, tf, p);
   if (r.stats.cancelled) return std::nullopt;
   if (view.moving) scale.record(r.stats.times.total_ms);
 

@@ -57,8 +57,6 @@ std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, 
   scan->id = id;
   scan->name = std::move(name);
   scan->load_ms = load_ms;
-  scan->gradients = GradientTable(volume);
-  scan->cells = MacrocellGrid(volume);
   // The same rule as `dasray render` (dasray/first_picture.h): CT presets need Hounsfield units.
   scan->default_preset = default_preset_name(volume);
   scan->histogram_lo = volume.value_min();
@@ -78,6 +76,9 @@ std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, 
   scan->hounsfield = volume.value_min() <= -900 && volume.value_max() >= 300;
   scan->labels = extras.labels;
   scan->volume = std::move(volume);
+  scan->prepared.emplace(PreparedVolume::borrow(scan->volume));
+  scan->prepared->gradients();
+  scan->prepared->macrocells();
   scan->preprocess_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return scan;

@@ -1,20 +1,20 @@
 #pragma once
-// The scan being viewed, loaded once with everything a render reuses (the DAS gradient
-// table, the histogram for the TF editor). Renders take a shared_ptr snapshot, so opening
+// The scan being viewed, loaded once with everything a render reuses (the prepared volume,
+// the histogram for the TF editor). Renders take a shared_ptr snapshot, so opening
 // another scan never pulls a volume from under a render in flight.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "dasray/gradient_table.h"
 #include "dasray/io_medical.h"
 #include "dasray/label_map.h"
-#include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/volume.h"
 
 namespace dasray::serve {
@@ -38,11 +38,17 @@ struct ScanLabels {
 };
 
 struct LoadedScan {
+  LoadedScan() = default;
+  LoadedScan(const LoadedScan&) = delete;  // `prepared` borrows `volume`
+  LoadedScan& operator=(const LoadedScan&) = delete;
+
   int id = 0;  // increases with every scan opened, so frames tell which one they show
   std::string name;
   Volume volume;
-  GradientTable gradients;
-  MacrocellGrid cells;  // empty-space skipping, built once like the gradients
+  // `volume` prepared for rendering (prepared_volume.h): the gradient table and macrocells
+  // built at load, the DAS block bounds and cubic coefficients by the first frame that needs
+  // them, all kept for the scan's lifetime.
+  std::optional<PreparedVolume> prepared;
   std::string default_preset;
   double histogram_lo = 0, histogram_hi = 0;
   std::vector<std::uint32_t> histogram;  // 256 bins over [lo, hi]
@@ -65,7 +71,7 @@ std::shared_ptr<const ScanLabels> load_scan_labels(const std::filesystem::path& 
 // The same label map and colours carried onto another grid of the scan (a reoriented one).
 std::shared_ptr<const ScanLabels> carry_labels(const ScanLabels& labels, const Volume& scan);
 
-// Builds the gradient table and histogram for `volume`.
+// Prepares `volume` (gradient table and macrocells) and builds its histogram.
 std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, int id, double load_ms,
                                                const ScanExtras& extras = {});
 // {"id", "name", "dims", "spacing", "origin", "direction", "value_min", "value_max",

@@ -30,6 +30,7 @@ class GradientTable {
 
   bool empty() const { return count_ == 0; }
   GradientFormat format() const { return format_; }
+  Dims dims() const { return {nx_, ny_, nz_}; }  // the volume's it was built from
   // Bytes of storage: 6 a voxel (exact) or 3 (compact).
   std::size_t bytes() const { return format_ == GradientFormat::exact ? count_ * sizeof(std::int16_t) : count_; }
   // The factor from stored units to index units (value per voxel), applied after interpolation.

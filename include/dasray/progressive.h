@@ -3,6 +3,7 @@
 // and scale the frame up; when it stops, render at full resolution. Sampling along each ray
 // stays as configured (DAS stays DAS), so a moving frame differs from the still one only by
 // its resolution. The divisor adapts to a frame-time budget.
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 
 namespace dasray {
@@ -15,9 +16,10 @@ inline int reduced_side(int side, int divisor) { return side <= divisor ? 1 : (s
 // Renders reduced_side(width) x reduced_side(height) pixels and scales
 // the image up bilinearly to params.width x params.height. Counters are those of the reduced
 // render. divisor 1 is render() itself. Throws argument for a divisor outside 1..16.
+RenderResult render_at_divisor(const PreparedVolume& volume, const TransferFunction& tf, const RenderParams& params,
+                               int divisor);
 RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                               int divisor, const GradientTable* gradients = nullptr,
-                               const MacrocellGrid* cells = nullptr, const DasBoundGrid* das_bounds = nullptr);
+                               int divisor);
 
 // Bilinear upscale of a premultiplied RGBA image (pixel centres aligned, edges clamped).
 ImageF upscale_bilinear(const ImageF& image, int width, int height);

@@ -146,18 +146,17 @@ struct RenderResult {
   RenderStats stats;
 };
 
-class GradientTable;
-class MacrocellGrid;
-class DasBoundGrid;
+class PreparedVolume;
 
-// Renders `volume` as seen by a camera fitted to it. The DAS modes need the volume's gradient
-// table, empty-space skipping its macrocell grid and the bounded DAS rule its block bounds
-// (das_bounds.h): pass ones built earlier from the same volume (an interactive caller keeps
-// them), or nullptr to build them here, timed as preprocessing. Throws argument on bad
-// parameters or a grid built for other dims.
-RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients = nullptr, const MacrocellGrid* cells = nullptr,
-                    const DasBoundGrid* das_bounds = nullptr);
+// Renders the prepared volume (prepared_volume.h) as seen by a camera fitted to it. The parts
+// the render needs -- the gradient table for shading and DAS, the macrocell grid for
+// empty-space skipping, the bounded DAS rule's block bounds, the cubic filter's coefficients --
+// are the prepared volume's, built on the first render that needs them (timed as that render's
+// preprocessing) and reused by the next. Throws argument on bad parameters.
+RenderResult render(const PreparedVolume& volume, const TransferFunction& tf, const RenderParams& params);
+// The same for a caller that renders a volume once: prepares it here (without copying it) and
+// builds every part the render needs as its preprocessing. Throws as PreparedVolume does too.
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params);
 
 // The slow reference path: the same renderer, but every sample evaluates `field` at the
 // sample's world position (mm) instead of interpolating voxels. `geometry` supplies the box,

@@ -98,7 +98,7 @@ void bind_library(py::module_& m) {
           "preset",
           [](const std::string& name, const std::shared_ptr<PyVolume>& volume) {
             if (!volume) return make_preset(name, Volume({1, 1, 1}, ScalarType::int16));
-            return make_preset(name, *volume->prepare(false, false).volume);
+            return make_preset(name, *volume->current());
           },
           py::arg("name"), py::arg("volume") = py::none())
       .def_static("window", &make_window, py::arg("level"), py::arg("width"), py::arg("max_opacity") = 0.08f)

@@ -193,27 +193,40 @@ void PyVolume::refresh_locked() {
   update_range_of_array(*fresh);
   volume_ = std::move(fresh);
   fingerprint_ = now;
-  gradients_.reset();
-  cells_.reset();
+  prepared_.reset();
 }
 
-PyVolume::Prepared PyVolume::prepare(bool need_gradients, bool need_cells, GradientFormat format) {
+std::shared_ptr<const Volume> PyVolume::current() {
   std::lock_guard lock(mutex_);
   refresh_locked();
-  if (need_gradients && (!gradients_ || gradients_->format() != format))
-    gradients_ = std::make_shared<const GradientTable>(*volume_, format);
-  if (need_cells && !cells_) cells_ = std::make_shared<const MacrocellGrid>(*volume_);
-  return {volume_, need_gradients ? gradients_ : nullptr, need_cells ? cells_ : nullptr};
+  return volume_;
+}
+
+PreparedVolume PyVolume::prepared() {
+  std::lock_guard lock(mutex_);
+  refresh_locked();
+  if (!prepared_) prepared_.emplace(volume_);
+  return *prepared_;
 }
 
 void PyVolume::modified() {
   std::lock_guard lock(mutex_);
-  gradients_.reset();
-  cells_.reset();
+  prepared_.reset();
   if (may_change_) {
     fingerprint_ = ~fingerprint(volume_->bytes());  // forces refresh_locked to re-read the range
     refresh_locked();
   }
+}
+
+bool PyVolume::has_cached_gradients() const {
+  std::lock_guard lock(mutex_);
+  return prepared_ && (prepared_->times_built(PreparedPart::compact_gradients) > 0 ||
+                       prepared_->times_built(PreparedPart::exact_gradients) > 0);
+}
+
+bool PyVolume::has_cached_cells() const {
+  std::lock_guard lock(mutex_);
+  return prepared_ && prepared_->times_built(PreparedPart::macrocells) > 0;
 }
 
 }  // namespace dasray::python

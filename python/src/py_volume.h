@@ -1,18 +1,18 @@
 #pragma once
 // dasray.Volume on the C++ side: a library Volume plus what Python needs around it (the numpy
-// array whose memory it uses, the axis order the user sees, the gradient table and macrocell
-// grid kept between renders).
+// array whose memory it uses, the axis order the user sees, the prepared volume whose parts
+// the renders build and keep).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
-#include "dasray/gradient_table.h"
 #include "dasray/io_medical.h"
-#include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/volume.h"
 
@@ -48,20 +48,18 @@ class PyVolume {
   // A crop box in the user's x, y, z voxel indices, turned into the library volume's.
   CropBox to_storage(const CropBox& crop) const;
 
-  // What a render needs, refreshed under the lock: the volume (its value range re-read and the
-  // caches dropped when the wrapped array's bytes changed since the last render) and the
-  // gradient table / macrocell grid, built on first use and kept. Call with the GIL released.
-  struct Prepared {
-    std::shared_ptr<const Volume> volume;
-    std::shared_ptr<const GradientTable> gradients;
-    std::shared_ptr<const MacrocellGrid> cells;
-  };
-  // A cached gradient table of the other format is rebuilt in `format`.
-  Prepared prepare(bool need_gradients, bool need_cells, GradientFormat format = GradientFormat::compact);
-  // Forget the caches (the user says the voxels changed).
+  // The volume as it is now, refreshed under the lock (its value range re-read and the
+  // prepared volume dropped when the wrapped array's bytes changed since the last call).
+  // Call with the GIL released.
+  std::shared_ptr<const Volume> current();
+  // The same volume prepared for rendering (prepared_volume.h), one per Volume object: the
+  // renders build its gradient tables, macrocells, DAS block bounds and cubic coefficients on
+  // first use, and later renders reuse them until the voxels change. Call without the GIL.
+  PreparedVolume prepared();
+  // Forget the prepared parts (the user says the voxels changed).
   void modified();
-  bool has_cached_gradients() const { return gradients_ != nullptr; }
-  bool has_cached_cells() const { return cells_ != nullptr; }
+  bool has_cached_gradients() const;
+  bool has_cached_cells() const;
 
  private:
   void refresh_locked();
@@ -74,10 +72,9 @@ class PyVolume {
   bool copied_ = false;      // from_array had to copy
   bool may_change_ = false;  // wraps a writeable array: compare a fingerprint before each render
   MedicalInfo info_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::uint64_t fingerprint_ = 0;
-  std::shared_ptr<const GradientTable> gradients_;
-  std::shared_ptr<const MacrocellGrid> cells_;
+  std::optional<PreparedVolume> prepared_;  // made on the first render
 };
 
 }  // namespace dasray::python

@@ -36,11 +36,6 @@ struct Rendering {
   Dims dims{};
 };
 
-bool needs_gradients(const RenderParams& p) {
-  const bool das = p.mode == RenderMode::das || p.mode == RenderMode::das_iso;
-  return das || (p.shading.enabled && p.shade_from_table && p.mode != RenderMode::mip);
-}
-
 // Ctrl-C while the library renders: Python's own SIGINT handler only records the signal (the
 // interpreter acts on it when it next runs bytecode), so during a render on the main thread a
 // handler of ours also sets the library's cancel flag, read once per tile, and then calls
@@ -116,15 +111,12 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
   Rendering out;
   run_interruptible(
       [&] {
-        const PyVolume::Prepared prepared =
-            volume->prepare(needs_gradients(params), params.empty_space_skipping && params.mode != RenderMode::mip,
-                            params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
+        const PreparedVolume prepared = volume->prepared();
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
-        cli::RenderDecision decision = request.decide(params, *prepared.volume, nullptr, prepared.cells, &out.notes);
+        cli::RenderDecision decision = request.decide(params, prepared, nullptr, &out.notes);
         std::optional<LabelScene> labels;
         if (label_request.labels) {
-          const PyVolume::Prepared l = label_request.labels->prepare(false, false);
-          labels.emplace(labels_on_grid(*l.volume, *prepared.volume),
+          labels.emplace(labels_on_grid(*label_request.labels->current(), prepared.volume()),
                          label_request.colors ? read_label_colors(*label_request.colors) : LabelColors{},
                          LabelSurfaceParams{label_request.smoothing_voxels});
           decision.params.labels = &*labels;
@@ -132,10 +124,7 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
           throw Error(ErrorKind::argument, "labels_only needs labels");
         }
         const TransferFunction chosen = label_request.only ? transparent_transfer_function() : tf ? *tf : decision.tf;
-        const GradientTable* gradients =
-            decision.smooth_gradients ? decision.smooth_gradients.get() : prepared.gradients.get();
-        const MacrocellGrid* cells = decision.cells ? decision.cells.get() : prepared.cells.get();
-        RenderResult result = render(*prepared.volume, chosen, decision.params, gradients, cells);
+        RenderResult result = render(prepared.with_gradients(decision.smooth_gradients), chosen, decision.params);
         decision.params.labels = nullptr;  // the scene dies with this scope
         params = decision.params;
         out.image = std::move(result.image);
@@ -143,7 +132,7 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
         out.stats = result.stats;
         out.empty = image_is_empty(result.image);
         out.tf_name = chosen.name();
-        out.dims = prepared.volume->dims();
+        out.dims = prepared.volume().dims();
       },
       cancel);
   out.mode = cli::render_mode_name(params.mode);

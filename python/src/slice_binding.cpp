@@ -43,8 +43,8 @@ py::dict reslice_volume(PyVolume& volume, const std::string& plane_name, py::obj
   Vec3 plane_normal;
   {
     py::gil_scoped_release release;
-    const PyVolume::Prepared prepared = volume.prepare(false, false);
-    const Volume& v = *prepared.volume;
+    const std::shared_ptr<const Volume> current = volume.current();
+    const Volume& v = *current;
     SlicePlane plane = make_plane(orientation, 0.0, n);
     at = has_index ? plane_position_of_index(v, plane, index_k)
          : std::isnan(position_mm) ? plane_position_of_centre(v, plane)

@@ -28,18 +28,22 @@ ImageF upscale_bilinear(const ImageF& image, int width, int height) {
   return out;
 }
 
-RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                               int divisor, const GradientTable* gradients, const MacrocellGrid* cells,
-                               const DasBoundGrid* das_bounds) {
+RenderResult render_at_divisor(const PreparedVolume& volume, const TransferFunction& tf, const RenderParams& params,
+                               int divisor) {
   if (divisor < 1 || divisor > 16) throw Error(ErrorKind::argument, "resolution divisor: expected 1..16");
-  if (divisor == 1) return render(volume, tf, params, gradients, cells, das_bounds);
+  if (divisor == 1) return render(volume, tf, params);
   RenderParams reduced = params;
   reduced.width = reduced_side(params.width, divisor);
   reduced.height = reduced_side(params.height, divisor);
-  RenderResult r = render(volume, tf, reduced, gradients, cells, das_bounds);
+  RenderResult r = render(volume, tf, reduced);
   r.image = upscale_bilinear(r.image, params.width, params.height);
   r.depth_mm.clear();  // depths are per reduced pixel; a moving frame does not need them
   return r;
+}
+
+RenderResult render_at_divisor(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
+                               int divisor) {
+  return render_at_divisor(PreparedVolume::borrow(volume), tf, params, divisor);
 }
 
 void ResolutionGovernor::record(double frame_ms) {

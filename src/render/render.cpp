@@ -16,6 +16,7 @@
 #include "fields.h"
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
+#include "dasray/prepared_volume.h"
 #include "march.h"
 #include "brick_march.h"
 #include "march_das.h"
@@ -472,64 +473,36 @@ void check_labels(const LabelScene& labels, const Volume& volume, const RenderPa
 
 }  // namespace
 
-// The ray set-up maps world rays into index space with the transpose of the direction matrix and
-// shading takes index-space gradients as world normals: both hold only for orthonormal direction
-// cosines. The readers refuse sheared headers (io/direction.h, the DICOM reader) and Python checks
-// its argument; this catches a library caller's Volume::set_direction with anything else.
-static void check_direction_is_orthonormal(const Mat3& d) {
-  constexpr double kTolerance = 1e-3;  // the readers' tolerance
-  for (int a = 0; a < 3; ++a)
-    for (int b = a; b < 3; ++b) {
-      double dot = 0;
-      for (int i = 0; i < 3; ++i) dot += d.m[i][a] * d.m[i][b];
-      if (!(std::abs(dot - (a == b ? 1.0 : 0.0)) <= kTolerance))
-        throw Error(ErrorKind::unsupported, std::string("volume direction: columns ") + "xyz"[a] + " and " + "xyz"[b] +
-                                                " have dot product " + std::to_string(dot) + ", expected " +
-                                                (a == b ? "1" : "0") + " (orthonormal direction cosines; sheared grids are unsupported)");
-    }
-}
-
-RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params,
-                    const GradientTable* gradients, const MacrocellGrid* cells, const DasBoundGrid* das_bounds) {
+RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params) {
   const Clock::time_point start = Clock::now();
   validate(params);
-  if (volume.bytes().empty()) throw Error(ErrorKind::argument, "cannot render an empty volume");
-  check_direction_is_orthonormal(volume.direction());
-  if (params.brick) check_brick(volume, params);
+  if (params.brick) check_brick(prepared.volume(), params);
   // Preprocessing: fuzzy enhancement (§3.1), the classification table and, for DAS, the
-  // gradient table (eq. 10). An enhanced copy gets its own gradient table.
+  // gradient table (eq. 10). An enhanced copy is prepared afresh, with parts of its own.
   double isovalue = params.isovalue;
-  Volume enhanced;
-  const Volume* source = &volume;
+  std::optional<PreparedVolume> enhanced;
   if (params.enhance) {
-    enhanced = volume;
-    const FuzzyResult fuzzy = fuzzy_enhance(enhanced, params.fuzzy);
+    Volume copy = prepared.volume();
+    const FuzzyResult fuzzy = fuzzy_enhance(copy, params.fuzzy);
     if (std::isnan(isovalue)) isovalue = fuzzy.threshold;
-    source = &enhanced;
-    gradients = nullptr;
-    cells = nullptr;
-    das_bounds = nullptr;
+    enhanced.emplace(std::move(copy));
   }
+  const PreparedVolume& prep = enhanced ? *enhanced : prepared;
+  const Volume* source = &prep.volume();
   const TfTable table = params.brick ? TfTable::build(tf, params.brick->value_min, params.brick->value_max)
                                      : TfTable::build(tf, source->value_min(), source->value_max());
   RayContext ctx = make_context(*source, tf, params, table, isovalue);
   if (params.brick) ctx.inv_diagonal_mm = brick_inverse_diagonal(*source, *params.brick);
-  // --filter cubic: the spline's coefficients (timed as preprocessing). It shades from its own
-  // gradient, and its macrocells hold the coefficients' ranges, which bound every sample of
-  // the spline (bspline.h), so skipping stays exact.
+  // --filter cubic: the spline's coefficients. It shades from its own gradient, and its
+  // macrocells hold the coefficients' ranges, which bound every sample of the spline
+  // (bspline.h), so skipping stays exact.
   const bool cubic = params.filter == Filter::cubic;
-  Volume coefficients;
-  if (cubic) {
-    coefficients = bspline_coefficients(*source);
-    cells = nullptr;
-  }
-  GradientTable built;
+  const Volume* coefficients = cubic ? &prep.bspline_coefficients() : nullptr;
+  const GradientTable* gradients = nullptr;
   const bool shade_from_table =
       params.shading.enabled && params.shade_from_table && !is_projection(params.mode) && !cubic;
-  if ((is_das(params.mode) || shade_from_table) && gradients == nullptr) {
-    built = GradientTable(*source, params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
-    gradients = &built;
-  }
+  if (is_das(params.mode) || shade_from_table)
+    gradients = &prep.gradients(params.exact_gradients ? GradientFormat::exact : GradientFormat::compact);
   if (shade_from_table) ctx.shading_table = gradients;
   // A global-lattice brick's field shades from the table itself, in the brick's index space.
   const bool lattice_brick = params.brick && !is_das(params.mode);
@@ -537,21 +510,15 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     gradients = ctx.shading_table;
     ctx.shading_table = nullptr;
   }
-  MacrocellGrid built_cells;
   CellOccupancy occupancy;
   SkipRule rule;
   // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
   // single-process march without skipping places them.
   if (params.empty_space_skipping && !(lattice_brick && params.mode != RenderMode::fixed) &&
       skip_rule_for(params.mode, ctx.isovalue, &rule)) {
-    if (cells != nullptr && !(cells->voxel_dims() == source->dims()))
-      throw Error(ErrorKind::argument, "macrocell grid was built for a volume of other dims");
-    if (cells == nullptr) {
-      built_cells = MacrocellGrid(cubic ? coefficients : *source);
-      cells = &built_cells;
-    }
-    occupancy = CellOccupancy(*cells, table, rule);
-    ctx.skipper = make_skipper(*cells, occupancy, *source);
+    const MacrocellGrid& cells = cubic ? prep.bspline_macrocells() : prep.macrocells();
+    occupancy = CellOccupancy(cells, table, rule);
+    ctx.skipper = make_skipper(cells, occupancy, *source);
   }
   std::optional<LabelMarch> label_march;
   if (params.labels) {
@@ -562,7 +529,6 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   // Pre-integration and the bounded rule's tables (timed as preprocessing).
   PreintegrationTable preintegration;
   SigmaRange sigma_range;
-  DasBoundGrid built_bounds;
   if (params.preintegrate || (is_das(params.mode) && params.das.rule == DasRule::bounded)) {
     if (params.brick) throw Error(ErrorKind::unsupported, "brick: --preintegrate and --das-rule bounded render whole volumes only");
     if (params.preintegrate && ctx.gradient_opacity)
@@ -574,14 +540,8 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
     ctx.preintegration = &preintegration;
   }
   if (is_das(params.mode) && params.das.rule == DasRule::bounded) {
-    if (das_bounds != nullptr && !(das_bounds->voxel_dims() == source->dims()))
-      throw Error(ErrorKind::argument, "DAS bound grid was built for a volume of other dims");
-    if (das_bounds == nullptr) {
-      built_bounds = DasBoundGrid(*source);
-      das_bounds = &built_bounds;
-    }
     sigma_range = SigmaRange(table);
-    ctx.das_bounds = das_bounds;
+    ctx.das_bounds = &prep.das_bounds();
     ctx.sigma_range = &sigma_range;
     ctx.das_tolerance = params.das.tolerance;
   }
@@ -589,13 +549,18 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   // DAS bricks march in the brick's own index space: the crop box moves with it.
   const RenderParams shifted = params.brick && is_das(params.mode) ? shift_crop(params) : RenderParams{};
   const RenderParams& run = params.brick && is_das(params.mode) ? shifted : params;
-  if (cubic) return cast_all(CubicField(coefficients), *source, ctx, run, gradients, start, preprocess_ms);
+  if (cubic) return cast_all(CubicField(*coefficients), *source, ctx, run, gradients, start, preprocess_ms);
   return visit_scalar(source->type(), [&](auto tag) {
     using T = decltype(tag);
     return params.filter == Filter::nearest
                ? render_voxels<T, Filter::nearest>(*source, ctx, run, gradients, start, preprocess_ms)
                : render_voxels<T, Filter::trilinear>(*source, ctx, run, gradients, start, preprocess_ms);
   });
+}
+
+RenderResult render(const Volume& volume, const TransferFunction& tf, const RenderParams& params) {
+  validate(params);  // bad parameters are named before anything about the volume
+  return render(PreparedVolume::borrow(volume), tf, params);
 }
 
 RenderResult render_analytic(const Volume& geometry, const WorldField& field, const TransferFunction& tf,
