@@ -93,17 +93,33 @@ TEST(PreparedVolume, RendersEveryModeBitForBitAsRenderOfTheVolume) {
       expect_same(fresh, render(prepared, tf, c.params), what + ", first render through the prepared volume");
       expect_same(fresh, render(prepared, tf, c.params), what + ", with its parts kept");
     }
+    // render(volume) prepares too, so the parts must also be the ones the parameters name.
+    RenderParams compact = small_view(), exact = compact, cubic = compact;
+    exact.exact_gradients = true;
+    cubic.filter = Filter::cubic;
+    EXPECT_NE(render(prepared, tf, compact).image.pixels, render(prepared, tf, exact).image.pixels);
+    EXPECT_NE(render(prepared, tf, compact).image.pixels, render(prepared, tf, cubic).image.pixels);
   }
 }
 
-TEST(PreparedVolume, BuildsEachPartOnceAcrossRepeatedAndConcurrentRenders) {
+constexpr PreparedPart kEveryPart[] = {PreparedPart::compact_gradients,    PreparedPart::exact_gradients,
+                                       PreparedPart::macrocells,           PreparedPart::das_bounds,
+                                       PreparedPart::bspline_coefficients, PreparedPart::bspline_macrocells};
+
+TEST(PreparedVolume, BuildsEachPartOnceAcrossRepeatedRenders) {
+  const Volume v = make_phantom("shepp-logan", 24);
+  const TransferFunction tf = make_preset("ct-bone", v);
+  const PreparedVolume prepared = PreparedVolume::borrow(v);
+  for (int round = 0; round < 3; ++round)
+    for (const Case& c : every_mode()) render(prepared, tf, c.params);
+  for (PreparedPart part : kEveryPart) EXPECT_EQ(prepared.times_built(part), 1) << "part " << int(part);
+}
+
+TEST(PreparedVolume, BuildsEachPartOnceAcrossConcurrentRenders) {
   const Volume v = make_phantom("shepp-logan", 32);
   const TransferFunction tf = make_preset("ct-bone", v);
   const PreparedVolume prepared(v);
-  for (PreparedPart part : {PreparedPart::compact_gradients, PreparedPart::exact_gradients, PreparedPart::macrocells,
-                            PreparedPart::das_bounds, PreparedPart::bspline_coefficients,
-                            PreparedPart::bspline_macrocells})
-    EXPECT_EQ(prepared.times_built(part), 0) << "nothing is built before a render asks";
+  for (PreparedPart part : kEveryPart) EXPECT_EQ(prepared.times_built(part), 0) << "nothing is built before a render asks";
   std::vector<Case> cases = every_mode();
   std::vector<std::thread> threads;
   for (int t = 0; t < 6; ++t)
@@ -116,10 +132,7 @@ TEST(PreparedVolume, BuildsEachPartOnceAcrossRepeatedAndConcurrentRenders) {
       }
     });
   for (std::thread& t : threads) t.join();
-  for (PreparedPart part : {PreparedPart::compact_gradients, PreparedPart::exact_gradients, PreparedPart::macrocells,
-                            PreparedPart::das_bounds, PreparedPart::bspline_coefficients,
-                            PreparedPart::bspline_macrocells})
-    EXPECT_EQ(prepared.times_built(part), 1) << "part " << int(part);
+  for (PreparedPart part : kEveryPart) EXPECT_EQ(prepared.times_built(part), 1) << "part " << int(part);
 }
 
 TEST(PreparedVolume, BuildsOnlyWhatARenderNeeds) {

@@ -152,7 +152,8 @@ class PreparedVolume;
 // the render needs -- the gradient table for shading and DAS, the macrocell grid for
 // empty-space skipping, the bounded DAS rule's block bounds, the cubic filter's coefficients --
 // are the prepared volume's, built on the first render that needs them (timed as that render's
-// preprocessing) and reused by the next. Throws argument on bad parameters.
+// preprocessing; a concurrent render that waits for the build counts its wait) and reused by
+// the next. Throws argument on bad parameters.
 RenderResult render(const PreparedVolume& volume, const TransferFunction& tf, const RenderParams& params);
 // The same for a caller that renders a volume once: prepares it here (without copying it) and
 // builds every part the render needs as its preprocessing. Throws as PreparedVolume does too.
