@@ -218,15 +218,9 @@ void PyVolume::modified() {
   }
 }
 
-bool PyVolume::has_cached_gradients() const {
+bool PyVolume::has_cached(PreparedPart part) const {
   std::lock_guard lock(mutex_);
-  return prepared_ && (prepared_->times_built(PreparedPart::compact_gradients) > 0 ||
-                       prepared_->times_built(PreparedPart::exact_gradients) > 0);
-}
-
-bool PyVolume::has_cached_cells() const {
-  std::lock_guard lock(mutex_);
-  return prepared_ && prepared_->times_built(PreparedPart::macrocells) > 0;
+  return prepared_ && prepared_->times_built(part) > 0;
 }
 
 }  // namespace dasray::python

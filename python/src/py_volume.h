@@ -58,8 +58,8 @@ class PyVolume {
   PreparedVolume prepared();
   // Forget the prepared parts (the user says the voxels changed).
   void modified();
-  bool has_cached_gradients() const;
-  bool has_cached_cells() const;
+  // Whether the prepared volume holds `part` (built by an earlier render, not yet dropped).
+  bool has_cached(PreparedPart part) const;
 
  private:
   void refresh_locked();

@@ -78,8 +78,10 @@ py::dict info_dict(PyVolume& v) {
   if (v.medical().default_window)
     d["default_window"] = py::make_tuple(v.medical().default_window->width, v.medical().default_window->center);
   d["warnings"] = v.medical().warnings;
-  d["cached_gradients"] = v.has_cached_gradients();
-  d["cached_macrocells"] = v.has_cached_cells();
+  d["cached_gradients"] = v.has_cached(PreparedPart::compact_gradients) || v.has_cached(PreparedPart::exact_gradients);
+  d["cached_macrocells"] = v.has_cached(PreparedPart::macrocells);
+  d["cached_das_bounds"] = v.has_cached(PreparedPart::das_bounds);
+  d["cached_cubic"] = v.has_cached(PreparedPart::bspline_coefficients);
   return d;
 }
 

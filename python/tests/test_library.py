@@ -81,3 +81,18 @@ def test_cached_tables_give_the_same_image_as_fresh_ones():
     assert np.array_equal(again.rgb, fresh.rgb)
     vol.modified()
     assert not vol.info()["cached_gradients"]
+
+
+def test_bounded_das_and_cubic_keep_their_parts_on_the_volume():
+    vol = dasray.phantom("shepp-logan", 40)
+    assert not vol.info()["cached_das_bounds"] and not vol.info()["cached_cubic"]
+    bounded = dasray.render(vol, mode="das", das_rule="bounded", size=(40, 40))
+    cubic = dasray.render(vol, filter="cubic", size=(40, 40))
+    assert vol.info()["cached_das_bounds"] and vol.info()["cached_cubic"]
+    # the kept parts give the pictures a fresh volume gives
+    fresh = dasray.phantom("shepp-logan", 40)
+    assert np.array_equal(dasray.render(vol, mode="das", das_rule="bounded", size=(40, 40)).rgb, bounded.rgb)
+    assert np.array_equal(dasray.render(fresh, mode="das", das_rule="bounded", size=(40, 40)).rgb, bounded.rgb)
+    assert np.array_equal(dasray.render(fresh, filter="cubic", size=(40, 40)).rgb, cubic.rgb)
+    vol.modified()
+    assert not vol.info()["cached_das_bounds"] and not vol.info()["cached_cubic"]
