@@ -75,7 +75,7 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     int m = 0;
     while (m < kChunk && k < n && !opaque) {
       if (k >= cell_end_k) {
-        const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, position(k));
+        const CellVisit cell = visit_interval(ctx.skipper, ray, inverse, position(k));
         const std::int64_t exit_k = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
         if (cell.empty) {
           // Empty space: every sample up to the cell's exit classifies as transparent.
@@ -194,7 +194,7 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
     t_prev = t;
     f_prev = f;
     if (ctx.skipper && t >= cell_end) {
-      const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+      const CellVisit cell = visit_interval(ctx.skipper, ray, inverse, t);
       if (cell.empty) {
         const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
         k = next > k ? next : k;

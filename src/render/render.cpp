@@ -18,6 +18,7 @@
 #include "dasray/macrocell_grid.h"
 #include "march.h"
 #include "brick_march.h"
+#include "cell_levels.h"
 #include "march_das.h"
 #include "march_das_bounded.h"
 #include "packet/march_das_bounded_packet.h"
@@ -452,9 +453,9 @@ RenderParams shift_crop(const RenderParams& p) {
   return q;
 }
 
-CellSkipper make_skipper(const MacrocellGrid& grid, const CellOccupancy& occupancy, const Volume& volume) {
+CellSkipper make_skipper(const MacrocellGrid& grid, const std::vector<std::uint8_t>& levels, const Volume& volume) {
   const Dims d = volume.dims();
-  return {occupancy.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
+  return {levels.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
           float(d.x - 1), float(d.y - 1), float(d.z - 1)};
 }
 
@@ -539,6 +540,7 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
   }
   MacrocellGrid built_cells;
   CellOccupancy occupancy;
+  std::vector<std::uint8_t> levels;  // the occupancy with its empty blocks (cell_levels.h)
   SkipRule rule;
   // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
   // single-process march without skipping places them.
@@ -551,7 +553,8 @@ RenderResult render(const Volume& volume, const TransferFunction& tf, const Rend
       cells = &built_cells;
     }
     occupancy = CellOccupancy(*cells, table, rule);
-    ctx.skipper = make_skipper(*cells, occupancy, *source);
+    levels = cell_levels(*cells, occupancy);
+    ctx.skipper = make_skipper(*cells, levels, *source);
   }
   std::optional<LabelMarch> label_march;
   if (params.labels) {

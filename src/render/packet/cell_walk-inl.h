@@ -1,4 +1,4 @@
-// The macrocell walk in lanes: empty_space.h's visit_cell and first_sample_at_or_after for
+// The macrocell walk in lanes: empty_space.h's visit_interval, visit_cell and first_sample_at_or_after for
 // every lane of a packet at once, in their operation order (the lattice arithmetic in double,
 // as there), so the fixed-step packet march jumps to exactly the samples the per-ray path
 // jumps to. Compiled once per Highway target, like packet_ops-inl.h.
@@ -42,9 +42,28 @@ class CellWalk {
     cells_y_ = hn::Set(di, s.cells_y);
   }
 
-  // visit_cell at o + d t (inv = RayInverse::inv); CellOccupancy pads its bytes so the 32-bit
-  // gather of the last cell's byte stays inside them.
+  // visit_interval: the empty cube of cells around each lane's point where its cell is empty,
+  // else the cell. The gather comes first (its byte holds the cube's radius), then the exits.
   HWY_INLINE LaneCell visit(const VF o[3], const VF d[3], const VF inv[3], VF t) const {
+    const DF df;
+    const DI di;
+    VI c[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF p = hn::Add(o[a], hn::Mul(d[a], t));
+      c[a] = hn::ShiftRight<MacrocellGrid::kCellShift>(hn::ConvertTo(di, clamp(p, max_[a])));
+    }
+    const VI byte = gather_level(c);
+    const auto empty = hn::Eq(hn::And(byte, hn::Set(di, kCellOccupied)), hn::Zero(di));
+    const VI r = hn::IfThenElse(empty, hn::ShiftRight<1>(byte), hn::Set(di, 1));
+    VF exit[3];
+    for (int a = 0; a < 3; ++a) exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], r);
+    const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
+    return {hn::RebindMask(df, empty), e};
+  }
+
+  // visit_cell at o + d t (inv = RayInverse::inv); cell_levels pads its bytes so the 32-bit
+  // gather of the last cell's byte stays inside them.
+  HWY_INLINE LaneCell visit_cell(const VF o[3], const VF d[3], const VF inv[3], VF t) const {
     const DF df;
     const DI di;
     VI c[3];
@@ -52,10 +71,9 @@ class CellWalk {
     for (int a = 0; a < 3; ++a) {
       const VF p = hn::Add(o[a], hn::Mul(d[a], t));
       c[a] = hn::ShiftRight<MacrocellGrid::kCellShift>(hn::ConvertTo(di, clamp(p, max_[a])));
-      exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a]);
+      exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], hn::Set(di, 1));
     }
-    const VI cell = hn::Add(c[0], hn::Mul(cells_x_, hn::Add(c[1], hn::Mul(cells_y_, c[2]))));
-    const VI byte = hn::And(hn::GatherOffset(di, occupied_, cell), hn::Set(di, 0xff));
+    const VI byte = hn::And(gather_level(c), hn::Set(di, kCellOccupied));
     const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
     return {hn::RebindMask(df, hn::Eq(byte, hn::Zero(di))), e};
   }
@@ -67,15 +85,22 @@ class CellWalk {
     return hn::IfThenElse(hn::Lt(x, hn::Zero(df)), hn::Zero(df), hn::IfThenElse(hn::Gt(x, max), max, x));
   }
   HWY_INLINE static VF min_of(VF a, VF b) { return hn::IfThenElse(hn::Lt(a, b), a, b); }
-  // detail::axis_exit.
-  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last) {
+  // The byte of cell c (empty_space.h: kCellOccupied or twice the empty radius).
+  HWY_INLINE VI gather_level(const VI c[3]) const {
+    const DI di;
+    const VI cell = hn::Add(c[0], hn::Mul(cells_x_, hn::Add(c[1], hn::Mul(cells_y_, c[2]))));
+    return hn::And(hn::GatherOffset(di, occupied_, cell), hn::Set(di, 0xff));
+  }
+  // detail::axis_exit: the cube of cells c - r + 1 .. c + r - 1.
+  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last, VI r) {
     const DF df;
     const DI di;
     const VF size = hn::Set(df, static_cast<float>(MacrocellGrid::kCellSize)), inf = hn::Set(df, INFINITY);
-    const VF up = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, hn::Add(c, hn::Set(di, 1))), size), o), inv);
-    const VF down = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, c), size), o), inv);
-    const VF pos = hn::IfThenElse(hn::RebindMask(df, hn::Eq(c, last)), inf, up);
-    const VF neg = hn::IfThenElse(hn::RebindMask(df, hn::Eq(c, hn::Zero(di))), inf, down);
+    const VI hi = hn::Add(c, r), lo = hn::Sub(hn::Add(c, hn::Set(di, 1)), r);  // the planes c + r, c - r + 1
+    const VF up = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, hi), size), o), inv);
+    const VF down = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, lo), size), o), inv);
+    const VF pos = hn::IfThenElse(hn::RebindMask(df, hn::Gt(hi, last)), inf, up);
+    const VF neg = hn::IfThenElse(hn::RebindMask(df, hn::Gt(hn::Set(di, 1), lo)), inf, down);
     return hn::IfThenElse(hn::Gt(d, hn::Zero(df)), pos, hn::IfThenElse(hn::Lt(d, hn::Zero(df)), neg, inf));
   }
 

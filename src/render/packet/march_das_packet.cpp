@@ -291,7 +291,7 @@ class DasStepper {
       const VF o[3] = {hn::Load(df, s.ox), hn::Load(df, s.oy), hn::Load(df, s.oz)};
       const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
       const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
-      const LaneCell cell = walk_.visit(o, d, inv, t);
+      const LaneCell cell = walk_.visit_cell(o, d, inv, t);
       jump = hn::IfThenElse(hn::And(visit, cell.empty), hn::Sub(cell.t_exit, t), jump);
       hn::Store(hn::IfThenElse(hn::AndNot(cell.empty, visit), cell.t_exit, cell_end), df, s.cell_end);
     }
