@@ -7,10 +7,10 @@
 // Per step, in SIMD: the macrocell walk (cell_walk-inl.h), eq. 8's derivative, eq. 9's clamp,
 // the material cap, the next position, its value (four pair gathers) and nearest gradient,
 // and the piece up to it (classification, optical depth, Blinn-Phong from the gradient
-// table, "over"), the two pieces a crossing splits a step into (or das-iso's shaded surface).
-// Per lane in scalar code, only for the lanes a mask names: entering, finishing and taking
-// the next ray, Algorithm 1's bisection, and the length-corrected opacity (std::exp, as
-// march_das).
+// table, "over"). Per lane in scalar code, only for the lanes a mask names: entering,
+// finishing and taking the next ray, the length-corrected opacity (std::exp, as march_das),
+// and the rare steps that bracket a crossing (Algorithm 1 and the two pieces it splits the
+// step into).
 #include <cmath>
 #include <optional>
 
@@ -77,19 +77,46 @@ class DasControl {
     }
   }
 
-  // Algorithm 1 for lane l's step [t, tn] (value v at t, vn at tn), in scalar code.
-  float crossing(int l, float t, float v, float tn, float vn) const {
+  // A step whose ends bracket the isovalue: Algorithm 1, then das-iso's surface or the two
+  // pieces the crossing splits the step into.
+  void cross(int l, float tn, float vn) {
+    DasLanes& s = *s_;
     const float iso = ctx_.isovalue;
+    const float t = s.t[l], v = s.v[l];
     const auto f = [&](float x) { return value(l, x) - iso; };
     const Crossing c = bisect_crossing(f, t, v - iso, tn, vn - iso, ctx_.das_epsilon_mm, ctx_.das_max_iterations);
     out_->bisection_iterations += c.iterations;
-    return c.t;
+    if (sc_.first_hit) {
+      s.depth[l] = c.t;
+      s.done[l] = 1;
+      const Rgba lit = shade(ctx_, ctx_.iso_color, surface_gradient(l, c.t), view(l));
+      s.r[l] = lit.r, s.g[l] = lit.g, s.b[l] = lit.b, s.a[l] = 1.0f;
+      s.opaque[l] = 1;
+      return;
+    }
+    piece(l, t, c.t - t, ctx_.table->index(v));
+    if (!s.done[l]) piece(l, c.t, tn - c.t, ctx_.table->index(vn));
   }
 
   // march_das's length-corrected opacity of a piece.
   float piece_alpha(float sigma, float length) const { return (1.0f - std::exp(-sigma * length / ctx_.voxel_mm)) * 1.0f; }
 
  private:
+  ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
+  Vec3f surface_gradient(int l, float t) const {
+    return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};
+  }
+  // add_piece and the drawing of it, for one lane.
+  void piece(int l, float t_piece, float length, std::uint32_t e) {
+    DasLanes& s = *s_;
+    const Rgba& entry = ctx_.table->entries[e];
+    s.tau[l] += entry.a * length;  // optical_depth_mm without a depth weight
+    if (s.tau[l] >= ctx_.termination_depth_mm) s.done[l] = s.opaque[l] = 1;
+    if (entry.a <= 0.0f || length <= 0.0f) return;
+    Rgba acc{s.r[l], s.g[l], s.b[l], s.a[l]};
+    composite_over(&acc, shade(ctx_, entry, surface_gradient(l, t_piece), view(l)), piece_alpha(entry.a, length));
+    s.r[l] = acc.r, s.g[l] = acc.g, s.b[l] = acc.b, s.a[l] = acc.a;
+  }
   void load(int l, int i) {
     DasLanes& s = *s_;
     s.ray[l] = i;
@@ -206,33 +233,39 @@ class DasStepper {
     const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
     if (sc_.shaded) grid_.prefetch_gradient(cell_n);  // the next step shades at pn
 
-    // Algorithm 1 per lane, for the lanes whose step brackets the isovalue. (In lanes it was
-    // slower: most crossing steps have one or two such lanes, and a bisection step in lanes
-    // costs a full-width trilinear gather; PERFORMANCE.md, round 4.)
-    VF tc = tn;
-    const bool any_crossing = !hn::AllFalse(df, crossing);
-    if (any_crossing) {
-      alignas(64) float t_l[kMaxLanes], v_l[kMaxLanes], tn_l[kMaxLanes], vn_l[kMaxLanes], tc_l[kMaxLanes];
-      hn::Store(t, df, t_l);
-      hn::Store(v, df, v_l);
+    if (!sc_.first_hit) {
+      // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.
+      const MF plain = hn::AndNot(crossing, busy);
+      const VF len = hn::Sub(tn, t);
+      const VF tau_old = hn::Load(df, s.tau);
+      const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
+      hn::Store(hn::IfThenElse(plain, tau, tau_old), df, s.tau);
+      const MF opaque = hn::And(plain, hn::Ge(tau, term_));
+      const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
+      hn::Store(hn::Or(hn::Load(di, s.done), opaque_i), di, s.done);
+      hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
+      const MF draw = hn::And(plain, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
+      if (!hn::AllFalse(df, draw)) {
+        alignas(64) float alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
+        hn::Store(sigma, df, sigma_l);
+        hn::Store(len, df, len_l);
+        hn::Store(zero, df, alpha_l);
+        for_each_lane(df, draw, [&](int l) { alpha_l[l] = control.piece_alpha(sigma_l[l], len_l[l]); });
+        VF cr, cg, cb;
+        entry_color(entries_, entry4, &cr, &cg, &cb);
+        if (sc_.shaded) {
+          const VF px = hn::Add(ox, hn::Mul(dx, t)), py = hn::Add(oy, hn::Mul(dy, t)), pz = hn::Add(oz, hn::Mul(dz, t));
+          shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),
+                        hn::Load(df, s.vz), &cr, &cg, &cb);
+        }
+        composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
+      }
+    }
+    if (!hn::AllFalse(df, crossing)) {
+      alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes];
       hn::Store(tn, df, tn_l);
       hn::Store(vn, df, vn_l);
-      hn::Store(tn, df, tc_l);
-      for_each_lane(df, crossing, [&](int l) { tc_l[l] = control.crossing(l, t_l[l], v_l[l], tn_l[l], vn_l[l]); });
-      tc = hn::Load(df, tc_l);
-    }
-    if (sc_.first_hit) {
-      if (any_crossing) hit(s, crossing, tc, ox, oy, oz, dx, dy, dz);
-    } else {
-      // The piece from t, shaded at t: to tn, or to the crossing; then a crossing's far piece,
-      // which starts on the isosurface and is shaded there (march_das's add_piece order).
-      piece(s, control, busy, t, hn::IfThenElse(crossing, tc, tn), entry4, sigma, ox, oy, oz, dx, dy, dz);
-      const MF second = hn::AndNot(hn::RebindMask(df, hn::Ne(hn::Load(di, s.done), hn::Zero(di))), crossing);
-      if (any_crossing && !hn::AllFalse(df, second)) {
-        const VI entry_n4 = hn::ShiftLeft<2>(table_index(table, vn));
-        const VF sigma_n = hn::GatherIndex(df, entries_, hn::Add(entry_n4, hn::Set(di, 3)));
-        piece(s, control, second, tc, tn, entry_n4, sigma_n, ox, oy, oz, dx, dy, dz);
-      }
+      for_each_lane(df, crossing, [&](int l) { control.cross(l, tn_l[l], vn_l[l]); });
     }
     // Advance every busy lane (a finished das-iso lane is not read again).
     hn::Store(hn::IfThenElse(busy, tn, t), df, s.t);
@@ -244,58 +277,6 @@ class DasStepper {
   }
 
  private:
-  // add_piece and the drawing of it for the lanes of `mask`: the piece [ta, tb) of table entry
-  // entry4 / 4 (extinction sigma), shaded at ta.
-  HWY_INLINE void piece(DasLanes& s, DasControl<T>& control, MF mask, VF ta, VF tb, VI entry4, VF sigma, VF ox, VF oy,
-                        VF oz, VF dx, VF dy, VF dz) const {
-    const DF df;
-    const DI di;
-    const VF zero = hn::Zero(df);
-    const VF len = hn::Sub(tb, ta);
-    const VF tau_old = hn::Load(df, s.tau);
-    const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
-    hn::Store(hn::IfThenElse(mask, tau, tau_old), df, s.tau);
-    const MF opaque = hn::And(mask, hn::Ge(tau, term_));
-    const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
-    hn::Store(hn::Or(hn::Load(di, s.done), opaque_i), di, s.done);
-    hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
-    const MF draw = hn::And(mask, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
-    if (hn::AllFalse(df, draw)) return;
-    alignas(64) float alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
-    hn::Store(sigma, df, sigma_l);
-    hn::Store(len, df, len_l);
-    hn::Store(zero, df, alpha_l);
-    for_each_lane(df, draw, [&](int l) { alpha_l[l] = control.piece_alpha(sigma_l[l], len_l[l]); });
-    VF cr, cg, cb;
-    entry_color(entries_, entry4, &cr, &cg, &cb);
-    if (sc_.shaded) {
-      const VF px = hn::Add(ox, hn::Mul(dx, ta)), py = hn::Add(oy, hn::Mul(dy, ta)), pz = hn::Add(oz, hn::Mul(dz, ta));
-      shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz),
-                    &cr, &cg, &cb);
-    }
-    composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
-  }
-
-  // das-iso's surface at tc for the lanes of `mask`: the depth, and the iso colour shaded there.
-  HWY_INLINE void hit(DasLanes& s, MF mask, VF tc, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) const {
-    const DF df;
-    const DI di;
-    hn::Store(hn::IfThenElse(mask, tc, hn::Load(df, s.depth)), df, s.depth);
-    const VI on = hn::VecFromMask(di, hn::RebindMask(di, mask));
-    hn::Store(hn::Or(hn::Load(di, s.done), on), di, s.done);
-    hn::Store(hn::Or(hn::Load(di, s.opaque), on), di, s.opaque);
-    VF cr = hn::Set(df, ctx_.iso_color.r), cg = hn::Set(df, ctx_.iso_color.g), cb = hn::Set(df, ctx_.iso_color.b);
-    if (sc_.shaded) {
-      const VF px = hn::Add(ox, hn::Mul(dx, tc)), py = hn::Add(oy, hn::Mul(dy, tc)), pz = hn::Add(oz, hn::Mul(dz, tc));
-      shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz),
-                    &cr, &cg, &cb);
-    }
-    hn::Store(hn::IfThenElse(mask, cr, hn::Load(df, s.r)), df, s.r);
-    hn::Store(hn::IfThenElse(mask, cg, hn::Load(df, s.g)), df, s.g);
-    hn::Store(hn::IfThenElse(mask, cb, hn::Load(df, s.b)), df, s.b);
-    hn::Store(hn::IfThenElse(mask, hn::Set(df, 1.0f), hn::Load(df, s.a)), df, s.a);
-  }
-
   // The lanes of `at` that have a ray: a fresh step floor, and a cell visit where t has
   // reached the cell's exit.
   HWY_INLINE void walk_cells(DasLanes& s, MF at) const {
