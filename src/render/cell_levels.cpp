@@ -10,7 +10,7 @@ namespace {
 
 // One erosion of the empty set by the 3x3x3 cube, as three passes of a 3-wide AND (the cube
 // is separable); cells outside the grid count as empty. Whole rows at a time, so the passes
-// vectorise (12 ms -> under 1 ms at 512^3 with the per-cell loop it replaced).
+// vectorise (at 512^3: 3 ms, against 12 ms for the per-cell loop it replaced).
 void erode(std::vector<std::uint8_t>& empty, std::vector<std::uint8_t>& scratch, int nx, int ny, int nz) {
   const std::size_t row = std::size_t(nx), slice = row * std::size_t(ny);
   std::uint8_t* e = empty.data();
