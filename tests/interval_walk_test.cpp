@@ -2,7 +2,8 @@
 // bytes): each empty cell's radius is its Chebyshev distance to the nearest occupied cell, an
 // empty interval never holds a point of an occupied cell, the intervals meet exactly the
 // occupied cells the 8^3 walk meets, and the packet core stays bit for bit the scalar path
-// (and skipping stays exact) on a sparse volume where the long jumps are taken.
+// (and skipping stays exact, gradient-magnitude opacity included) on a sparse volume where the
+// long jumps are taken.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -200,6 +201,28 @@ TEST(IntervalWalk, PacketCoreMatchesScalarAndSkippingIsExactOnASparseVolume) {
     }
   }
   std::printf("%d views compared\n", compared);
+}
+
+// Gradient-magnitude opacity marches the fixed lattice per ray with the same intervals.
+TEST(IntervalWalk, GradientOpacitySkippingIsExactOnASparseVolume) {
+  const Volume v = sparse_volume({96, 88, 80}, 13);
+  TransferFunction tf = bone_tf();
+  tf.set_gradient_opacity({{0, 0.2f}, {200, 1.0f}});
+  ASSERT_TRUE(tf.has_gradient_opacity());
+  for (double azimuth : {10.0, 75.0, 140.0, 230.0}) {
+    RenderParams p;
+    p.width = p.height = 48;
+    p.camera.azimuth_deg = azimuth;
+    p.camera.elevation_deg = 25;
+    p.step_voxels = 0.5;
+    p.jitter = true;
+    p.threads = 2;
+    const RenderResult skipped = render(v, tf, p);
+    p.empty_space_skipping = false;
+    const RenderResult all = render(v, tf, p);
+    EXPECT_TRUE(same_pixels(skipped.image, all.image)) << "azimuth " << azimuth;
+    EXPECT_LT(skipped.stats.samples, all.stats.samples / 2) << "skipping should save samples";
+  }
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ PixelOut march_fixed_gradient_opacity(const Field& field, const RayContext& ctx,
     const float length = min_of(dt, t1 - seg_start);
     const float t = seg_start + offset * length;
     if (k >= cell_end_k) {
-      const CellVisit cell = visit_cell(ctx.skipper, ray, inverse, t);
+      const CellVisit cell = visit_interval(ctx.skipper, ray, inverse, t);
       const std::int64_t exit_k = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
       if (cell.empty) {
         k = exit_k > k ? exit_k : k + 1;
