@@ -19,6 +19,7 @@
 #include "dasray/prepared_volume.h"
 #include "march.h"
 #include "brick_march.h"
+#include "cell_levels.h"
 #include "march_das.h"
 #include "march_das_bounded.h"
 #include "packet/march_das_bounded_packet.h"
@@ -453,9 +454,9 @@ RenderParams shift_crop(const RenderParams& p) {
   return q;
 }
 
-CellSkipper make_skipper(const MacrocellGrid& grid, const CellOccupancy& occupancy, const Volume& volume) {
+CellSkipper make_skipper(const MacrocellGrid& grid, const std::vector<std::uint8_t>& levels, const Volume& volume) {
   const Dims d = volume.dims();
-  return {occupancy.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
+  return {levels.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
           float(d.x - 1), float(d.y - 1), float(d.z - 1)};
 }
 
@@ -511,6 +512,7 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
     ctx.shading_table = nullptr;
   }
   CellOccupancy occupancy;
+  std::vector<std::uint8_t> levels;  // the occupancy with its empty blocks (cell_levels.h)
   SkipRule rule;
   // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
   // single-process march without skipping places them.
@@ -518,7 +520,8 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
       skip_rule_for(params.mode, ctx.isovalue, &rule)) {
     const MacrocellGrid& cells = cubic ? prep.bspline_macrocells() : prep.macrocells();
     occupancy = CellOccupancy(cells, table, rule);
-    ctx.skipper = make_skipper(cells, occupancy, *source);
+    levels = cell_levels(cells, occupancy);
+    ctx.skipper = make_skipper(cells, levels, *source);
   }
   std::optional<LabelMarch> label_march;
   if (params.labels) {
