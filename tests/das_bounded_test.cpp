@@ -56,13 +56,11 @@ Vec3f random_point(std::mt19937& rng, const Volume& v) {
 
 Vec3f along(Vec3f p, Vec3f u, float s) { return {p.x + u.x * s, p.y + u.y * s, p.z + u.z * s}; }
 
-// The walked bound I(h) holds on random segments; so does LevelBound, the coarse one the
-// shortcuts read, and it is never below the walked one (a step it certifies, the walk does).
 void check_bound_holds(const Scene& s) {
   const DasBoundGrid bounds(s.volume);
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> reach(0, DasBoundGrid::kReach);
-  int tight = 0, level_finite = 0;
+  int tight = 0;
   for (int i = 0; i < 20000; ++i) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float h = reach(rng);
@@ -72,12 +70,8 @@ void check_bound_holds(const Scene& s) {
     const float bound = walk.change_within(h);
     ASSERT_LE(change, bound * 1.0001f + 1e-4f) << "at " << p.x << "," << p.y << "," << p.z << " h " << h;
     tight += change > 0.5f * bound;
-    const float level = walk.levels().change_within(h);
-    ASSERT_LE(bound, level * 1.0001f + 1e-4f) << "the walk is looser than the levels, h " << h;
-    level_finite += level < INFINITY;
   }
   EXPECT_GT(tight, 0) << "the bound is never within 2x of the change: too loose to be useful";
-  EXPECT_GT(level_finite, 19000) << "the levels should cover every step up to kReach on a unit direction";
 }
 
 // Walks random rays with the bounded rule (values and bounds as the march reads them) and
@@ -179,15 +173,15 @@ void check_error_estimate(const Scene& s, float tol) {
   EXPECT_GT(visible, 50);
 }
 
-// bounded_das_step (with its two shortcuts) takes exactly walked_das_step's step on random
-// states (values, transmittances, tolerances), and each shortcut fires often.
-void check_shortcuts_exact(const Scene& s) {
+// bounded_das_step (with its D1 shortcut) takes exactly walked_das_step's step on random
+// states (values, transmittances, tolerances), and the shortcut fires often.
+void check_shortcut_exact(const Scene& s) {
   const DasBoundGrid bounds(s.volume);
   const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
   const SigmaRange sigma(table);
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> unit(0, 1);
-  int at_d1 = 0, at_d2 = 0, walked = 0;
+  int at_d1 = 0, walked = 0;
   for (int i = 0; i < 20000; ++i) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float v = value_at(s.volume, p);
@@ -200,12 +194,10 @@ void check_shortcuts_exact(const Scene& s) {
     const float slow = walked_das_step({v, s.isovalue, &walk_bound, transmittance, d1, d2, tol, composite}, sigma);
     ASSERT_EQ(fast, slow) << "value " << v << " transmittance " << transmittance << " tolerance " << tol;
     if (composite && transmittance * d1 * sigma.at(v) >= tol) ++at_d1;
-    else if (levels_certify_d2({v, s.isovalue, &fast_bound, transmittance, d1, d2, tol, composite}, sigma)) ++at_d2;
     else ++walked;
   }
-  std::printf("shortcut to D1 %d, to D2 %d, walked %d\n", at_d1, at_d2, walked);
+  std::printf("shortcut to D1 %d, walked %d\n", at_d1, walked);
   EXPECT_GT(at_d1, 500);
-  EXPECT_GT(at_d2, 500);
   EXPECT_GT(walked, 500);
 }
 
@@ -225,11 +217,11 @@ TEST(DasBounds, BoundHoldsOnARealScan) {
   check_bound_holds(cranium_scene(dir));
 }
 
-TEST(DasBoundedRule, ShortcutsTakeTheWalkedStepOnThePhantom) { check_shortcuts_exact(phantom_scene()); }
+TEST(DasBoundedRule, ShortcutTakesTheWalkedStepOnThePhantom) { check_shortcut_exact(phantom_scene()); }
 
-TEST(DasBoundedRule, ShortcutsTakeTheWalkedStepOnARealScan) {
+TEST(DasBoundedRule, ShortcutTakesTheWalkedStepOnARealScan) {
   DASRAY_REQUIRE_SHARED_DATA(dir);
-  check_shortcuts_exact(cranium_scene(dir));
+  check_shortcut_exact(cranium_scene(dir));
 }
 
 TEST(DasBoundedRule, NeverStepsOverACrossingOnThePhantom) {

@@ -43,59 +43,23 @@ Vec3f block_bound(const GridView<T>& g, int bx, int by, int bz) {
   return {d[0] * 1.0001f, d[1] * 1.0001f, d[2] * 1.0001f};
 }
 
-// The per-axis maximum of two bounds (INFINITY stays INFINITY; the bounds hold no NaN).
-Vec3f max_of(Vec3f a, Vec3f b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
-
-// One pass of a 3-wide running maximum along one axis of an nx * ny * nz grid.
-void dilate_along(std::vector<Vec3f>* grid, int nx, int ny, int nz, int axis) {
-  const std::size_t stride = axis == 0 ? 1 : (axis == 1 ? std::size_t(nx) : std::size_t(nx) * ny);
-  const int n = axis == 0 ? nx : (axis == 1 ? ny : nz);
-  const std::vector<Vec3f> in = *grid;
-  parallel_for_each(0, nz, [&](int z) {
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const int i = axis == 0 ? x : (axis == 1 ? y : z);
-        const std::size_t at = std::size_t(x) + std::size_t(nx) * (std::size_t(y) + std::size_t(ny) * z);
-        Vec3f m = in[at];
-        if (i > 0) m = max_of(m, in[at - stride]);
-        if (i + 1 < n) m = max_of(m, in[at + stride]);
-        (*grid)[at] = m;
-      }
-  });
-}
-
 }  // namespace
 
 DasBoundGrid::DasBoundGrid(const Volume& volume) : dims_(volume.dims()) {
   const Dims d = volume.dims();
-  const int nbx = blocks_along(d.x), nby = blocks_along(d.y), nbz = blocks_along(d.z);
+  bx_ = blocks_along(d.x), by_ = blocks_along(d.y), bz_ = blocks_along(d.z);
   max_x_ = float(d.x - 1), max_y_ = float(d.y - 1), max_z_ = float(d.z - 1);
-  const std::size_t count = std::size_t(nbx) * nby * nbz;
+  const std::size_t count = std::size_t(bx_) * by_ * bz_;
   std::vector<Vec3f> raw(count);
   visit_scalar(volume.type(), [&](auto tag) {
     using T = decltype(tag);
     const GridView<T> g(volume);
-    parallel_for_each(0, nbz, [&](int bz) {
-      for (int by = 0; by < nby; ++by)
-        for (int bx = 0; bx < nbx; ++bx)
-          raw[std::size_t(bx) + std::size_t(nbx) * (std::size_t(by) + std::size_t(nby) * bz)] = block_bound(g, bx, by, bz);
+    parallel_for_each(0, bz_, [&](int bz) {
+      for (int by = 0; by < by_; ++by)
+        for (int bx = 0; bx < bx_; ++bx)
+          raw[std::size_t(bx) + std::size_t(bx_) * (std::size_t(by) + std::size_t(by_) * bz)] = block_bound(g, bx, by, bz);
     });
   });
-  // Level k: the blocks grouped 2^k a side into superblocks, then each superblock's maxima
-  // widened by its 26 neighbours.
-  for (int k = 0; k < kLevels; ++k) {
-    Level& l = levels_[k];
-    l.shift = kBlockShift + k;
-    l.nx = ((nbx - 1) >> k) + 1, l.ny = ((nby - 1) >> k) + 1, l.nz = ((nbz - 1) >> k) + 1;
-    l.bounds.assign(std::size_t(l.nx) * l.ny * l.nz, Vec3f{0, 0, 0});
-    for (int z = 0; z < nbz; ++z)
-      for (int y = 0; y < nby; ++y)
-        for (int x = 0; x < nbx; ++x) {
-          Vec3f& m = l.bounds[std::size_t(x >> k) + std::size_t(l.nx) * (std::size_t(y >> k) + std::size_t(l.ny) * (z >> k))];
-          m = max_of(m, raw[std::size_t(x) + std::size_t(nbx) * (std::size_t(y) + std::size_t(nby) * z)]);
-        }
-    for (int axis = 0; axis < 3; ++axis) dilate_along(&l.bounds, l.nx, l.ny, l.nz, axis);
-  }
   bounds_ = std::move(raw);
 }
 

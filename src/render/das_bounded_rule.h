@@ -66,11 +66,8 @@ class SigmaRange {
 struct BoundRay {
   Vec3f u, abs_u;
   float inv[3], stride[3];  // 1 / u_a and the path length between block faces (inf: u_a == 0)
-  float inv_umax;           // 1 / max |u_a|: path voxels per voxel of the largest index-axis move
   BoundRay() : BoundRay(Vec3f{0, 0, 0}) {}
   explicit BoundRay(Vec3f direction) : u(direction), abs_u{std::fabs(u.x), std::fabs(u.y), std::fabs(u.z)} {
-    const float m = abs_u.x > abs_u.y ? (abs_u.x > abs_u.z ? abs_u.x : abs_u.z) : (abs_u.y > abs_u.z ? abs_u.y : abs_u.z);
-    inv_umax = m > 0.0f ? 1.0f / m : (std::isnan(m) ? 0.0f : INFINITY);
     const float d[3] = {u.x, u.y, u.z};
     for (int a = 0; a < 3; ++a) {
       const bool moves = d[a] != 0.0f && !std::isnan(d[a]);
@@ -78,51 +75,6 @@ struct BoundRay {
       stride[a] = moves ? float(DasBoundGrid::kBlock) / std::fabs(d[a]) : INFINITY;
     }
   }
-};
-
-// A cheaper, looser I(s) than ChangeBound's (below): DasBoundGrid's level k bounds the rate
-// along the ray by R_k = |u| . around(p, k) for s up to level_reach(k) / max |u_a|, I(s) = R_k s with the
-// smallest (tightest) level whose reach covers s. One load a level, read when first needed.
-// Every block the ray crosses within that reach lies in the box level k maximised over, so
-// ChangeBound's I(s) is never above this one.
-class LevelBound {
- public:
-  LevelBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray)
-      : grid_(&grid), p_(p), abs_u_(ray.abs_u), inv_umax_(ray.inv_umax) {}
-
-  // The longest s <= reach over which I(s) stays within `change`: the best any level certifies.
-  float reach_of(float change, float reach) {
-    float best = 0;
-    for (int k = 0; k < DasBoundGrid::kLevels; ++k) {
-      const float length = min_of(DasBoundGrid::level_reach(k) * inv_umax_, reach);
-      const float r = rate(k);
-      const float s = r * length <= change ? length : change / r;
-      if (s > best) best = s;
-      if (length >= reach) break;  // the wider levels' rates are no smaller
-    }
-    return best;
-  }
-  // I(s) (INFINITY past the widest level's reach).
-  float change_within(float s) {
-    for (int k = 0; k < DasBoundGrid::kLevels; ++k)
-      if (s <= DasBoundGrid::level_reach(k) * inv_umax_) return rate(k) * s;
-    return INFINITY;
-  }
-
- private:
-  float rate(int k) {
-    if (!(rate_[k] >= 0.0f)) {
-      const Vec3f d = grid_->around(p_, k);
-      const float r = d.x * abs_u_.x + d.y * abs_u_.y + d.z * abs_u_.z;
-      rate_[k] = std::isnan(r) ? INFINITY : r;
-    }
-    return rate_[k];
-  }
-
-  const DasBoundGrid* grid_;
-  Vec3f p_, abs_u_;
-  float inv_umax_;
-  float rate_[DasBoundGrid::kLevels] = {-1.0f, -1.0f, -1.0f};
 };
 
 // I(s), the most the value can change along a ray within s voxels of path from p: the sum
@@ -133,11 +85,7 @@ class ChangeBound {
  public:
   static constexpr int kMaxPieces = 20;
 
-  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray)
-      : grid_(&grid), p_(p), ray_(ray), levels_(grid, p, ray) {}
-
-  // The same ray's LevelBound, for the steps it settles without a walk.
-  LevelBound& levels() { return levels_; }
+  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : grid_(&grid), p_(p), ray_(ray) {}
 
   // The first s <= reach at which I(s) may reach `change` (reach when it never does).
   float reach_of(float change, float reach) {
@@ -205,7 +153,6 @@ class ChangeBound {
   const DasBoundGrid* grid_;
   Vec3f p_;
   BoundRay ray_;
-  LevelBound levels_;
   bool started_ = false;
   float next_[3];
   float walked_ = 0, total_ = 0;
@@ -230,7 +177,7 @@ struct BoundedStepInput {
 //    most h (sigma_max - sigma_min); its colour, shaded at one point, by at most its opacity,
 //    h sigma_max. Weighted by the transmittance in front of the piece, the step halves from
 //    there until the sum is within the tolerance or D1 is reached.
-// This is the rule with the walked bound alone; bounded_das_step gives the same steps cheaper.
+// bounded_das_step gives the same steps with less work.
 inline float walked_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
   if (std::isnan(in.value)) return in.d1;
   ChangeBound& change = *in.change;
@@ -254,27 +201,13 @@ inline float walked_das_step(const BoundedStepInput& in, const SigmaRange& sigma
   return h;
 }
 
-// True when LevelBound alone certifies a step of D2. The walked bound is never looser, so
-// walked_das_step would take D2 too.
-inline bool levels_certify_d2(const BoundedStepInput& in, const SigmaRange& sigma) {
-  LevelBound& levels = in.change->levels();
-  if (!std::isnan(in.isovalue) && levels.reach_of(std::fabs(in.value - in.isovalue), in.d2) < in.d2) return false;
-  if (!in.composite) return true;
-  const float reach = levels.change_within(in.d2);
-  float lo, hi;
-  sigma.extremes(in.value - reach, in.value + reach, &lo, &hi);
-  return in.transmittance * in.d2 * ((hi - lo) + hi) <= in.tolerance;
-}
-
-// walked_das_step's step, without the walk where its answer is known beforehand:
-//  - D1 when even the colour term of the value's own extinction, transmittance * h * sigma(g),
-//    exceeds the tolerance at every h > D1 (every range [lo, hi] holds sigma(g), so every
-//    estimate is at least that): most steps inside visible material;
-//  - D2 when the coarse levels certify it (levels_certify_d2).
+// walked_das_step's step, without the walk where its answer is known beforehand: D1 when
+// even the colour term of the value's own extinction, transmittance * h * sigma(g), exceeds
+// the tolerance at every h > D1 (every range [lo, hi] the loop reads holds sigma(g), so every
+// estimate is at least that). That settles most steps inside visible material.
 inline float bounded_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
   if (std::isnan(in.value)) return in.d1;
   if (in.composite && in.transmittance * in.d1 * sigma.at(in.value) >= in.tolerance) return in.d1;
-  if (levels_certify_d2(in, sigma)) return in.d2;
   return walked_das_step(in, sigma);
 }
 
