@@ -174,6 +174,34 @@ void check_error_estimate(const Scene& s, float tol) {
   EXPECT_GT(visible, 50);
 }
 
+// bounded_das_step (with its D1 shortcut) takes exactly walked_das_step's step on random
+// states (values, transmittances, tolerances), and the shortcut fires often.
+void check_shortcut_exact(const Scene& s) {
+  const DasBoundGrid bounds(s.volume);
+  const TfTable table = TfTable::build(s.tf, s.volume.value_min(), s.volume.value_max());
+  const SigmaRange sigma(table);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0, 1);
+  int at_d1 = 0, walked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
+    const float v = value_at(s.volume, p);
+    const float transmittance = unit(rng) < 0.3f ? 1.0f : unit(rng);
+    const float tol = unit(rng) < 0.5f ? 0.001f : 0.05f * unit(rng) + 1e-4f;
+    const float d1 = 0.5f, d2 = unit(rng) < 0.5f ? 2.0f : 4.0f;
+    const bool composite = unit(rng) < 0.8f;
+    ChangeBound fast_bound(bounds, p, BoundRay(u)), walk_bound(bounds, p, BoundRay(u));
+    const float fast = bounded_das_step({v, s.isovalue, &fast_bound, transmittance, d1, d2, tol, composite}, sigma);
+    const float slow = walked_das_step({v, s.isovalue, &walk_bound, transmittance, d1, d2, tol, composite}, sigma);
+    ASSERT_EQ(fast, slow) << "value " << v << " transmittance " << transmittance << " tolerance " << tol;
+    if (composite && transmittance * d1 * sigma.at(v) >= tol) ++at_d1;
+    else ++walked;
+  }
+  std::printf("shortcut to D1 %d, walked %d\n", at_d1, walked);
+  EXPECT_GT(at_d1, 500);
+  EXPECT_GT(walked, 500);
+}
+
 Scene cranium_scene(const std::filesystem::path& dir) {
   Volume v = read_volume(dir / "ct_head_invesalius_0051" / "ct0051.nhdr");
   TransferFunction tf = make_preset("ct-bone", v);
@@ -188,6 +216,13 @@ TEST(DasBounds, BoundHoldsOnThePhantom) { check_bound_holds(phantom_scene()); }
 TEST(DasBounds, BoundHoldsOnARealScan) {
   DASRAY_REQUIRE_SHARED_DATA(dir);
   check_bound_holds(cranium_scene(dir));
+}
+
+TEST(DasBoundedRule, ShortcutTakesTheWalkedStepOnThePhantom) { check_shortcut_exact(phantom_scene()); }
+
+TEST(DasBoundedRule, ShortcutTakesTheWalkedStepOnARealScan) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  check_shortcut_exact(cranium_scene(dir));
 }
 
 TEST(DasBoundedRule, NeverStepsOverACrossingOnThePhantom) {

@@ -33,6 +33,8 @@ class SigmaRange {
       }
   }
   bool empty() const { return table_ == nullptr; }
+  // sigma of the entry value v classifies to.
+  float at(float v) const { return table_->entries[table_->index(v)].a; }
   // max - min of sigma over every entry a value in [a, b] can classify to.
   float spread(float a, float b) const {
     float lo, hi;
@@ -83,24 +85,11 @@ class ChangeBound {
  public:
   static constexpr int kMaxPieces = 20;
 
-  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : grid_(&grid), p_(p), ray_(ray) {
-    const float c[3] = {p.x, p.y, p.z}, d[3] = {ray.u.x, ray.u.y, ray.u.z};
-    constexpr float size = float(DasBoundGrid::kBlock);
-    for (int a = 0; a < 3; ++a) {
-      if (!(ray.stride[a] < INFINITY)) {
-        next_[a] = INFINITY;
-        continue;
-      }
-      // The block face the ray meets first: above c moving up; below it (the one under c
-      // when c lies on a face) moving down.
-      const float b = std::floor(c[a] / size);
-      const float edge = d[a] > 0.0f ? (b + 1.0f) * size : (c[a] == b * size ? b - 1.0f : b) * size;
-      next_[a] = (edge - c[a]) * ray.inv[a];
-    }
-  }
+  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : grid_(&grid), p_(p), ray_(ray) {}
 
   // The first s <= reach at which I(s) may reach `change` (reach when it never does).
   float reach_of(float change, float reach) {
+    if (!started_) start();
     while (walked_ < reach && total_ < change && n_ < kMaxPieces) walk();
     float start = 0, before = 0;
     for (int k = 0; k < n_; ++k) {
@@ -123,6 +112,26 @@ class ChangeBound {
   }
 
  private:
+  // The first block face along each axis, on the first walk (many steps never walk).
+  void start() {
+    started_ = true;
+    const BoundRay& ray = ray_;
+    const Vec3f p = p_;
+    const float c[3] = {p.x, p.y, p.z}, d[3] = {ray.u.x, ray.u.y, ray.u.z};
+    constexpr float size = float(DasBoundGrid::kBlock);
+    for (int a = 0; a < 3; ++a) {
+      if (!(ray.stride[a] < INFINITY)) {
+        next_[a] = INFINITY;
+        continue;
+      }
+      // The block face the ray meets first: above c moving up; below it (the one under c
+      // when c lies on a face) moving down.
+      const float b = std::floor(c[a] / size);
+      const float edge = d[a] > 0.0f ? (b + 1.0f) * size : (c[a] == b * size ? b - 1.0f : b) * size;
+      next_[a] = (edge - c[a]) * ray.inv[a];
+    }
+  }
+
   // The next piece: up to the nearest block face, with the rate of the block at its middle.
   void walk() {
     const float s_end = min_of(next_[0], min_of(next_[1], next_[2]));
@@ -144,6 +153,7 @@ class ChangeBound {
   const DasBoundGrid* grid_;
   Vec3f p_;
   BoundRay ray_;
+  bool started_ = false;
   float next_[3];
   float walked_ = 0, total_ = 0;
   int n_ = 0;
@@ -167,7 +177,8 @@ struct BoundedStepInput {
 //    most h (sigma_max - sigma_min); its colour, shaded at one point, by at most its opacity,
 //    h sigma_max. Weighted by the transmittance in front of the piece, the step halves from
 //    there until the sum is within the tolerance or D1 is reached.
-inline float bounded_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
+// bounded_das_step gives the same steps with less work.
+inline float walked_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
   if (std::isnan(in.value)) return in.d1;
   ChangeBound& change = *in.change;
   float h = in.d2;
@@ -188,6 +199,16 @@ inline float bounded_das_step(const BoundedStepInput& in, const SigmaRange& sigm
     h = h * 0.5f > in.d1 ? h * 0.5f : in.d1;
   }
   return h;
+}
+
+// walked_das_step's step, without the walk where its answer is known beforehand: D1 when
+// even the colour term of the value's own extinction, transmittance * h * sigma(g), exceeds
+// the tolerance at every h > D1 (every range [lo, hi] the loop reads holds sigma(g), so every
+// estimate is at least that). That settles most steps inside visible material.
+inline float bounded_das_step(const BoundedStepInput& in, const SigmaRange& sigma) {
+  if (std::isnan(in.value)) return in.d1;
+  if (in.composite && in.transmittance * in.d1 * sigma.at(in.value) >= in.tolerance) return in.d1;
+  return walked_das_step(in, sigma);
 }
 
 }  // namespace dasray
