@@ -137,3 +137,65 @@ TEST(Protocol, DefaultsAreTheLibrarysRenderDefaults) {
   EXPECT_EQ(p.das.d2, library.das.d2);
   EXPECT_EQ(p.step_voxels, library.step_voxels);
 }
+
+// Issue 19's 3D additions: the orbit centre, the gradient-opacity curve, the clinical presets
+// and the pick message.
+TEST(Protocol, OrbitCentreFitsTheCameraAboutThePoint) {
+  const Volume v = make_constant({40, 30, 20}, 0);
+  const ViewRequest view =
+      parse_client_message(R"({"type":"view","camera":{"azimuth":0,"centre":[5,-3,7]}})").view;
+  ASSERT_TRUE(view.orbit_centre);
+  const RenderParams p = render_params_for(view, v);
+  EXPECT_EQ(p.camera.fit_center_mm.x, 5);
+  EXPECT_EQ(p.camera.fit_center_mm.z, 7);
+  EXPECT_DOUBLE_EQ(p.camera.fit_radius_mm, world_radius(v));  // the zoom keeps its meaning
+  const Camera cam = Camera::fit(p.camera, v, 64, 64);
+  // The centre pixel's ray passes through the centre point (anterior view: along +y).
+  const Ray r = cam.ray(32, 32);
+  const double t = (-3 - r.origin.y) / r.direction.y;
+  EXPECT_NEAR(r.origin.x + t * r.direction.x, 5, 0.05 * world_radius(v));
+  EXPECT_NEAR(r.origin.z + t * r.direction.z, 7, 0.05 * world_radius(v));
+  EXPECT_FALSE(parse_client_message(R"({"type":"view"})").view.orbit_centre);
+}
+
+TEST(Protocol, GradientOpacityOverridesThePresets) {
+  const Volume v = make_constant({8, 8, 8}, 0);
+  ViewRequest view = parse_client_message(R"({"type":"view","preset":"ct-bone","gradient_opacity":[[50,1],[0,0.2]]})").view;
+  TransferFunction tf = transfer_function_for(view, v, "ct-bone");
+  ASSERT_EQ(tf.gradient_opacity().size(), 2u);
+  EXPECT_EQ(tf.gradient_opacity()[0].magnitude, 0);  // sorted
+  EXPECT_FLOAT_EQ(tf.gradient_factor(25), 0.6f);
+  // A clinical preset brings its own curve (Slicer's CT-AAA: "4 0 1 255 1", a constant 1), also
+  // when remapped to a window, and its shading.
+  view = parse_client_message(R"({"type":"view","preset":"CT-AAA","window":500,"level":100})").view;
+  tf = transfer_function_for(view, v, "ct-bone");
+  ASSERT_EQ(tf.gradient_opacity().size(), 2u);
+  EXPECT_EQ(tf.gradient_opacity()[1].magnitude, 255);
+  EXPECT_DOUBLE_EQ(tf.value_lo(), 100 - 250);
+  EXPECT_TRUE(render_params_for(view).shading.enabled);
+  view = parse_client_message(R"({"type":"view","preset":"CT-Fat"})").view;
+  EXPECT_FALSE(render_params_for(view).shading.enabled);  // Slicer's CT-Fat is flat
+  // [] removes it.
+  view = parse_client_message(R"({"type":"view","preset":"CT-AAA","gradient_opacity":[]})").view;
+  EXPECT_TRUE(transfer_function_for(view, v, "ct-bone").gradient_opacity().empty());
+  EXPECT_NE(refusal(R"({"type":"view","gradient_opacity":[[1,2]]})").find("'gradient_opacity'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","gradient_opacity":[[-1,0.5]]})").find("'gradient_opacity'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","gradient_opacity":[5]})").find("'gradient_opacity'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","gradient_opacity":"steep"})").find("'gradient_opacity'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","camera":{"centre":[1,2]}})").find("'centre'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","camera":{"centre":[1,2,1e9]}})").find("'centre'"), std::string::npos);
+}
+
+TEST(Protocol, PickNamesAPixelOfItsView) {
+  const ClientMessage m = parse_client_message(R"({"type":"pick","seq":3,"width":200,"height":100,"x":199,"y":7})");
+  EXPECT_EQ(m.type, "pick");
+  EXPECT_EQ(m.view.seq, 3);
+  EXPECT_EQ(m.pick.x, 199);
+  EXPECT_EQ(m.pick.y, 7);
+  EXPECT_NE(refusal(R"({"type":"pick","width":200,"height":100,"x":200,"y":7})").find("'x'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"pick","width":200,"height":100,"x":2,"y":-1})").find("'y'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"pick","width":200,"height":100})").find("'x'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"pick","width":200,"height":100,"x":"left","y":1})").find("'x'"), std::string::npos);
+  EXPECT_TRUE(parse_client_message(R"({"type":"open","path":"a.nrrd","labels":true})").open.labels);
+  EXPECT_NE(refusal(R"({"type":"open","path":"a.nrrd","labels":"yes"})").find("'labels'"), std::string::npos);
+}

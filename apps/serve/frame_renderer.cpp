@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "dasray/render.h"
+#include "dasray/surface_pick.h"
 #include "frame_encoder.h"
 
 namespace dasray::serve {
@@ -36,7 +37,7 @@ nlohmann::json projection(const CameraParams& params, const Volume& volume, int 
 
 std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms) {
-  RenderParams p = render_params_for(view);
+  RenderParams p = render_params_for(view, scan.volume);
   const int divisor = view.moving ? scale.divisor() : 1;
   p.width = reduced_side(view.width, divisor);
   p.height = reduced_side(view.height, divisor);
@@ -72,6 +73,19 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   header["projection"] = projection(p.camera, scan.volume, view.width, view.height);
   header["labels"] = p.labels != nullptr;
   return pack_frame(header, bytes);
+}
+
+nlohmann::json pick_reply(const LoadedScan& scan, const ViewRequest& view, const PickRequest& pick) {
+  const RenderParams p = render_params_for(view, scan.volume);
+  const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
+  const SurfacePick hit = pick_surface(scan.volume, tf, p, pick.x, pick.y, &scan.cells);
+  nlohmann::json j{{"type", "pick"}, {"seq", view.seq}, {"hit", hit.hit}, {"isovalue", hit.isovalue},
+                   {"scan_id", scan.id}};
+  if (hit.hit) {
+    j["point"] = vec(hit.point_mm);
+    j["depth_mm"] = hit.depth_mm;
+  }
+  return j;
 }
 
 }  // namespace dasray::serve

@@ -26,4 +26,7 @@ inline ResolutionGovernor make_moving_governor() { return ResolutionGovernor(kMo
 std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms);
 
+// The pick message's answer (protocol.h): the surface point pixel (x, y) of `view` shows.
+nlohmann::json pick_reply(const LoadedScan& scan, const ViewRequest& view, const PickRequest& pick);
+
 }  // namespace dasray::serve

@@ -5,7 +5,9 @@
 #include "access_policy.h"
 #include "assets.h"
 #include "dasray/error.h"
+#include "dasray/names.h"
 #include "dasray/transfer_function.h"
+#include "dasray/volume_property.h"
 #include "path_safety.h"
 #include "protocol.h"
 #include "server_context.h"
@@ -39,13 +41,24 @@ std::string decode(std::string_view s, bool plus_is_space) {
 Reply json_reply(int status, const json& body) { return {status, "application/json", body.dump()}; }
 Reply refuse(int status, const std::string& message) { return json_reply(status, {{"error", message}}); }
 
+json preset_json(const std::string& name, const TransferFunction& tf) {
+  json points = json::array(), gradient = json::array();
+  for (const TfPoint& p : tf.points()) points.push_back({p.value, p.color.r, p.color.g, p.color.b, p.color.a});
+  for (const GradientOpacityPoint& g : tf.gradient_opacity()) gradient.push_back({g.magnitude, g.opacity});
+  return {{"name", name}, {"lo", tf.value_lo()}, {"hi", tf.value_hi()}, {"points", points}, {"gradient_opacity", gradient}};
+}
+
+// The TF presets, then the clinical set (Slicer's; "group" CT/MR/other, with the blend mode the
+// page switches to and whether it shades).
 json presets_json(const Volume& volume) {
   json list = json::array();
-  for (const std::string& name : preset_names()) {
-    const TransferFunction tf = make_preset(name, volume);
-    json points = json::array();
-    for (const TfPoint& p : tf.points()) points.push_back({p.value, p.color.r, p.color.g, p.color.b, p.color.a});
-    list.push_back({{"name", name}, {"lo", tf.value_lo()}, {"hi", tf.value_hi()}, {"points", points}});
+  for (const std::string& name : preset_names()) list.push_back(preset_json(name, make_preset(name, volume)));
+  for (const VolumeProperty& p : clinical_presets().presets) {
+    json j = preset_json(p.name, p.tf);
+    const std::string group = p.name.rfind("CT-", 0) == 0 ? "clinical CT" : p.name.rfind("MR-", 0) == 0 ? "clinical MR" : "clinical other";
+    j.update({{"group", group}, {"clinical", true}, {"mode", std::string(render_mode_name(p.mode))},
+              {"shaded", p.shading.enabled}});
+    list.push_back(j);
   }
   return list;
 }
@@ -104,8 +117,13 @@ Reply route(const std::string& method, const Target& target, ServerContext& ctx)
     if (target.path == "/api/open") {
       const auto it = target.query.find("path");
       if (it == target.query.end()) return refuse(400, "/api/open needs ?path=");
-      ctx.open(it->second);
-      return json_reply(202, {{"loading", it->second}});
+      const auto as = target.query.find("as");
+      const bool labels = as != target.query.end() && as->second == "labels";
+      if (as != target.query.end() && !labels && as->second != "scan")
+        return refuse(400, "/api/open 'as': expected scan or labels");
+      if (labels) ctx.open_labels(it->second);
+      else ctx.open(it->second);
+      return json_reply(202, {{"loading", it->second}, {"as", labels ? "labels" : "scan"}});
     }
   } catch (const Error& e) {
     return refuse(400, e.what());

@@ -72,7 +72,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     try {
       const ClientMessage m = parse_client_message(text, ctx_.options().view_defaults);
       if (m.type == "open") {
-        ctx_.open(m.open.path);
+        if (m.open.labels) ctx_.open_labels(m.open.path);
+        else ctx_.open(m.open.path);
         send(nlohmann::json{{"type", "opening"}, {"path", m.open.path}}.dump(), false);
         return;
       }
@@ -87,6 +88,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         return;
       }
       seq = m.view.seq;
+      if (m.type == "pick") return queue_pick(m.view, m.pick);
       queue_render(m.view);
     } catch (const Error& e) {
       send(error_message(seq, e.what()), false);
@@ -115,6 +117,27 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (auto self = weak.lock()) {
         auto data = std::make_shared<const std::string>(std::move(message));
         net::post(self->ws_.get_executor(), [self, data, binary] { self->send_shared(data, binary); });
+      }
+    });
+  }
+
+  // A pick renders the view once in the iso mode: on the slice worker (its own slot), so a 3D
+  // render in flight is not cancelled by it.
+  void queue_pick(const ViewRequest& view, const PickRequest& pick) {
+    std::weak_ptr<WsSession> weak = weak_from_this();
+    ctx_.slice_queue().submit(slice_ids_[4], [this_ctx = &ctx_, weak, view, pick](const std::atomic<bool>&) {
+      if (weak.expired()) return;
+      const auto scan = this_ctx->store().current();
+      if (!scan) return;
+      std::string message;
+      try {
+        message = pick_reply(*scan, view, pick).dump();
+      } catch (const Error& e) {
+        message = error_message(view.seq, e.what());
+      }
+      if (auto self = weak.lock()) {
+        auto data = std::make_shared<const std::string>(std::move(message));
+        net::post(self->ws_.get_executor(), [self, data] { self->send_shared(data, false); });
       }
     });
   }
@@ -197,7 +220,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   beast::flat_buffer buffer_;
   ServerContext& ctx_;
   ClientId id_;
-  ClientId slice_ids_[4] = {};  // axial, coronal, sagittal, roi
+  ClientId slice_ids_[5] = {};  // axial, coronal, sagittal, roi, pick
   std::shared_ptr<ResolutionGovernor> scale_ = std::make_shared<ResolutionGovernor>(make_moving_governor());
   std::deque<Outgoing> queue_;
   bool writing_ = false;

@@ -7,6 +7,7 @@
 #include "dasray/error.h"
 #include "dasray/names.h"
 #include "dasray/orientation.h"
+#include "dasray/volume_property.h"
 #include "json_fields.h"
 #include "slice_protocol.h"
 
@@ -30,6 +31,41 @@ CameraParams parse_camera(const json& j) {
     c.pan_y = std::clamp(pan[1], -10.0, 10.0);
   }
   return c;
+}
+
+std::optional<Vec3> parse_orbit_centre(const json& j) {
+  if (!j.contains("camera") || !j["camera"].is_object()) return std::nullopt;
+  const json& cam = j["camera"];
+  if (!cam.contains("centre") || cam["centre"].is_null()) return std::nullopt;
+  const std::vector<double> c = numbers(cam, "centre", 3);
+  for (double x : c)
+    if (std::abs(x) > 1e6) bad("'centre': expected world coordinates within 1e6 mm");
+  return Vec3{c[0], c[1], c[2]};
+}
+
+std::optional<std::vector<GradientOpacityPoint>> parse_gradient_opacity(const json& j) {
+  if (!j.contains("gradient_opacity") || j["gradient_opacity"].is_null()) return std::nullopt;
+  const json& a = j["gradient_opacity"];
+  if (!a.is_array() || a.size() > kMaxTfPoints)
+    bad("'gradient_opacity': expected an array of at most " + std::to_string(kMaxTfPoints) + " [magnitude, opacity] points");
+  std::vector<GradientOpacityPoint> points;
+  for (const json& p : a) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      bad("'gradient_opacity': each point is [magnitude, opacity]");
+    const double m = p[0].get<double>(), o = p[1].get<double>();
+    if (!std::isfinite(m) || m < 0 || m > 1e9) bad("'gradient_opacity': magnitudes must be finite and >= 0");
+    if (!(o >= 0 && o <= 1)) bad("'gradient_opacity': opacities must be in [0, 1]");
+    points.push_back({m, float(o)});
+  }
+  std::stable_sort(points.begin(), points.end(),
+                   [](const GradientOpacityPoint& a, const GradientOpacityPoint& b) { return a.magnitude < b.magnitude; });
+  return points;
+}
+
+const VolumeProperty* clinical_preset(const std::string& name) {
+  for (const VolumeProperty& p : clinical_presets().presets)
+    if (p.name == name) return &p;
+  return nullptr;
 }
 
 std::vector<TfPoint> parse_tf(const json& j) {
@@ -59,17 +95,20 @@ ViewRequest parse_view(const json& j, const ViewRequest& defaults) {
   v.width = side(j, "width", defaults.width);
   v.height = side(j, "height", defaults.height);
   v.camera = parse_camera(j);
+  v.orbit_centre = parse_orbit_centre(j);
   v.mode = text(j, "mode", v.mode);
   parse_render_mode(v.mode, "unknown mode");
   v.preset = text(j, "preset", "");
   if (!v.preset.empty()) {
     std::vector<std::string> presets = preset_names();
     presets.push_back("window");
+    for (const VolumeProperty& p : clinical_presets().presets) presets.push_back(p.name);
     one_of(v.preset, presets, "preset");
   }
   v.window = optional_number(j, "window", 1e-3, 1e6);
   v.level = optional_number(j, "level", -1e6, 1e6);
   v.tf = parse_tf(j);
+  v.gradient_opacity = parse_gradient_opacity(j);
   v.isovalue = optional_number(j, "iso", -1e9, 1e9);
   v.d1 = static_cast<float>(number(j, "d1", v.d1, kMinDasStep, kMaxDasStep));
   v.d2 = static_cast<float>(number(j, "d2", v.d2, kMinDasStep, kMaxDasStep));
@@ -102,9 +141,16 @@ ClientMessage parse_client_message(const std::string& message, const ViewRequest
   m.type = text(j, "type", "");
   if (m.type == "view") {
     m.view = parse_view(j, defaults);
+  } else if (m.type == "pick") {
+    m.view = parse_view(j, defaults);
+    if (!j.contains("x") || !j.contains("y") || j["x"].is_null() || j["y"].is_null())
+      bad("'x' and 'y': a pick needs the pixel");
+    m.pick.x = static_cast<int>(number(j, "x", -1, 0, m.view.width - 1));
+    m.pick.y = static_cast<int>(number(j, "y", -1, 0, m.view.height - 1));
   } else if (m.type == "open") {
     m.open.path = text(j, "path", "");
     if (m.open.path.empty()) bad("'open' needs a 'path'");
+    m.open.labels = boolean(j, "labels", false);
   } else if (m.type == "slice" || m.type == "roi") {
     m.slice = parse_slice_request(j, m.type == "roi");
   } else if (m.type == "orient") {
@@ -119,7 +165,7 @@ ClientMessage parse_client_message(const std::string& message, const ViewRequest
       }
     }
   } else {
-    bad("unknown message type '" + m.type + "': expected view, open, slice, roi or orient");
+    bad("unknown message type '" + m.type + "': expected view, open, slice, roi, orient or pick");
   }
   return m;
 }
@@ -137,8 +183,23 @@ RenderParams render_params_for(const ViewRequest& view) {
   if (view.isovalue) p.isovalue = *view.isovalue;
   p.crop = view.crop;
   p.clip = view.clip;
+  if (const VolumeProperty* clinical = view.tf.empty() ? clinical_preset(view.preset) : nullptr) {
+    p.shading = clinical->shading;
+    p.filter = clinical->interpolation;
+  }
   return p;
 }
+
+RenderParams render_params_for(const ViewRequest& view, const Volume& volume) {
+  RenderParams p = render_params_for(view);
+  if (view.orbit_centre) {
+    p.camera.fit_center_mm = *view.orbit_centre;
+    p.camera.fit_radius_mm = world_radius(volume);
+  }
+  return p;
+}
+
+bool is_clinical_preset(const std::string& name) { return clinical_preset(name) != nullptr; }
 
 TransferFunction remap_to_window(const TransferFunction& tf, double level, double window) {
   const double lo = tf.value_lo(), hi = tf.value_hi();
@@ -148,18 +209,32 @@ TransferFunction remap_to_window(const TransferFunction& tf, double level, doubl
   return TransferFunction(std::move(points), tf.name());
 }
 
-TransferFunction transfer_function_for(const ViewRequest& view, const Volume& volume,
-                                       const std::string& default_preset) {
+namespace {
+
+TransferFunction base_transfer_function(const ViewRequest& view, const Volume& volume,
+                                        const std::string& default_preset) {
   if (!view.tf.empty()) return TransferFunction(view.tf, "custom");
   const std::string name = view.preset.empty() ? default_preset : view.preset;
   if (name == "window") {
     const double w = view.window.value_or(volume.value_max() - volume.value_min() + 1);
     return make_window(view.level.value_or((volume.value_max() + volume.value_min()) / 2), w);
   }
-  const TransferFunction tf = make_preset(name, volume);
+  const VolumeProperty* clinical = clinical_preset(name);
+  const TransferFunction tf = clinical ? clinical->tf : make_preset(name, volume);
   if (!view.window && !view.level) return tf;
-  return remap_to_window(tf, view.level.value_or((tf.value_lo() + tf.value_hi()) / 2),
-                         view.window.value_or(tf.value_hi() - tf.value_lo()));
+  TransferFunction remapped = remap_to_window(tf, view.level.value_or((tf.value_lo() + tf.value_hi()) / 2),
+                                              view.window.value_or(tf.value_hi() - tf.value_lo()));
+  remapped.set_gradient_opacity(tf.gradient_opacity());
+  return remapped;
+}
+
+}  // namespace
+
+TransferFunction transfer_function_for(const ViewRequest& view, const Volume& volume,
+                                       const std::string& default_preset) {
+  TransferFunction tf = base_transfer_function(view, volume, default_preset);
+  if (view.gradient_opacity) tf.set_gradient_opacity(*view.gradient_opacity);
+  return tf;
 }
 
 nlohmann::json protocol_info(const ViewRequest& d) {

@@ -3,11 +3,18 @@
 //
 // page -> server (text, JSON):
 //   {"type":"view", "seq":N, "moving":bool, "width":W, "height":H,
-//    "camera":{"azimuth":deg, "elevation":deg, "zoom":z, "pan":[x,y], "ortho":bool},
-//    "mode":"das"|"fixed"|... (kRenderModeNames), "preset":"ct-bone"|..., "window":W, "level":L,
-//    "tf":[[value, r, g, b, opacity], ...], "iso":T|null, "d1":..., "d2":..., "step":...,
+//    "camera":{"azimuth":deg, "elevation":deg, "zoom":z, "pan":[x,y], "ortho":bool,
+//              "centre":[x,y,z]|null (orbit about this world point, LPS mm, at the volume's framing)},
+//    "mode":"das"|"fixed"|... (kRenderModeNames), "preset":"ct-bone"|"CT-AAA"|... (the TF presets
+//    and the clinical set, volume_property.h: those bring their shading and gradient opacity),
+//    "window":W, "level":L, "tf":[[value, r, g, b, opacity], ...],
+//    "gradient_opacity":[[magnitude per mm, opacity], ...]|null (null: the preset's; [] none),
+//    "iso":T|null, "d1":..., "d2":..., "step":...,
 //    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
-//   {"type":"open", "path":"relative/to/root"}
+//   {"type":"open", "path":"relative/to/root", "labels":bool}: labels true opens the file as the
+//    current scan's label map (as --labels does) instead of a new scan
+//   {"type":"pick", ...the view fields..., "x":px, "y":py}: the world point pixel (x, y) of that
+//    view shows (dasray/surface_pick.h) -> {"type":"pick", "seq", "hit", "point":[x,y,z], "depth_mm", "isovalue"}
 //   {"type":"slice", ...} and {"type":"roi", ...}: the slice panes (slice_protocol.h)
 //   {"type":"orient", "code":"RAS"|null, "flips":["x", ...]}: set or correct the scan's
 //    voxel-to-patient axes (`--orientation` and `--flip`, dasray/orientation.h), for files without
@@ -57,11 +64,19 @@ struct ViewRequest {
   std::string distance = "none";                   // a name of kDistanceFunctionNames
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;
+  std::optional<Vec3> orbit_centre;  // camera "centre": null, the volume's centre
+  // Overrides the preset's (or custom TF's) gradient-magnitude opacity; empty vector: none.
+  std::optional<std::vector<GradientOpacityPoint>> gradient_opacity;
   LabelView labels;  // the label map's surfaces (fixed mode), when the server has one
 };
 
 struct OpenRequest {
   std::string path;
+  bool labels = false;  // the file is a label map for the current scan
+};
+
+struct PickRequest {
+  int x = 0, y = 0;  // a pixel of the view's image (checked against its size)
 };
 
 struct OrientRequest {
@@ -70,8 +85,9 @@ struct OrientRequest {
 };
 
 struct ClientMessage {
-  std::string type;  // "view", "open", "slice", "roi" or "orient"
-  ViewRequest view;
+  std::string type;  // "view", "open", "slice", "roi", "orient" or "pick"
+  ViewRequest view;  // "view" and "pick"
+  PickRequest pick;
   OpenRequest open;
   SliceRequest slice;  // "slice" and "roi"
   OrientRequest orient;
@@ -89,8 +105,16 @@ nlohmann::json protocol_info(const ViewRequest& defaults);
 
 // The render parameters and transfer function a view asks for, on `volume` (presets such as
 // gray adapt to its range). Threads 0 (all cores); the caller sets the size and cancel flag.
+// The clinical preset's shading and interpolation when the view names one. The camera orbits
+// the view's centre only with camera_for (it needs the volume's framing).
 RenderParams render_params_for(const ViewRequest& view);
+// render_params_for with the camera fitted to `volume`: about the orbit centre when there is one,
+// at the volume's bounding radius (so the zoom stays what it was).
+RenderParams render_params_for(const ViewRequest& view, const Volume& volume);
 TransferFunction transfer_function_for(const ViewRequest& view, const Volume& volume, const std::string& default_preset);
+
+// Whether `name` is one of the clinical presets (volume_property.h) rather than a TF preset.
+bool is_clinical_preset(const std::string& name);
 
 // The preset remapped so that its value range [lo, hi] spans level -+ window/2.
 TransferFunction remap_to_window(const TransferFunction& tf, double level, double window);

@@ -48,6 +48,10 @@ class ServerContext {
   // Starts loading `relative` (under --root) on the loader thread; throws Error(argument) when
   // there is no --root, the path is refused, or a load is already running.
   void open(const std::string& relative);
+  // Starts reading `relative` (under --root) as the current scan's label map, as --labels does
+  // (the default palette); the scan is prepared again with it (as reorient does).
+  // Throws as open() does, or when no scan is loaded.
+  void open_labels(const std::string& relative);
   // Re-prepares the current scan with its direction set to `code` (empty: kept) and then the
   // index axes `flips` reversed, on the loader thread (its labels carried onto the new grid);
   // throws Error(argument) when no scan is loaded or a load is already running.
