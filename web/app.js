@@ -10,6 +10,10 @@ import { PLANES, centreVoxelWorld } from './slice_geometry.js';
 import { createSlicePane } from './slice_pane.js';
 import { drawPlaneOutlines } from './plane_outlines.js';
 import { fillLabelPanel } from './labels_panel.js';
+import { createGradientEditor } from './gradient_editor.js';
+import { HANDLE_PX, clipFacingCamera, clipPolygon, clipCentre, dragClip, dragFace, drawHandles, fullCrop, handleAt,
+  roundedCrop } from './handles3d.js';
+import { project } from './plane_outlines.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
@@ -35,6 +39,7 @@ const probe = { painted: { seq: -1, moving: false, at: 0, width: 0, height: 0 },
   captureNext: false, captures: [],
   show(s) { state = structuredClone(s); request(false); },
   get state() { return state; }, get seq() { return seq; }, get header() { return lastHeader; },
+  get still() { return lastStill; },
   cameraBasis };
 window.dasray = probe;
 
@@ -58,6 +63,13 @@ const tfEditor = createTfEditor($('tf-canvas'), $('tf-zoom'), (points, moving) =
   request(moving);
 }, $('tf-color'));
 probe.tfEditor = tfEditor;
+
+// The gradient-opacity curve: null in the state means the preset's own; an edit makes it explicit.
+const goEditor = createGradientEditor($('go-canvas'), (points, moving) => {
+  state.go = points;
+  request(moving);
+});
+probe.goEditor = goEditor;
 
 function message(text) { $('message').textContent = text || ''; }
 
@@ -89,6 +101,12 @@ function onText(m) {
     p.roi = m;
     probe.roi = m;
     p.draw();
+  } else if (m.type === 'pick') {
+    probe.pick = m;
+    if (!m.hit) return message('no surface under the pointer');
+    state.cross = m.point;
+    message(`crosshair on the surface at ${m.point.map((x) => x.toFixed(1)).join(', ')} mm (T ${m.isovalue.toFixed(1)})`);
+    sliceChanged('cross', false);
   } else if (m.type === 'opening') {
     message(`loading ${m.path}…`);
   }
@@ -190,8 +208,37 @@ function requestSlices(except) {
 
 function redrawSlices() { for (const p of Object.values(panes)) p.draw(); }
 
+// Over the 3D view: the slice planes and the crosshair point (when "planes in 3D" is on), the
+// crop box's handles and the clip plane (while they are edited).
 function drawOutlines() {
-  drawPlaneOutlines($('view-overlay'), state && state.planes ? lastHeader : null, Object.values(panes));
+  const overlay = $('view-overlay');
+  drawPlaneOutlines(overlay, state && state.planes ? lastHeader : null, Object.values(panes));
+  if (!state || !lastHeader || !lastHeader.projection || !info || !info.scan) return;
+  const g = overlay.getContext('2d'), dpr = window.devicePixelRatio || 1;
+  const sx = overlay.width / lastHeader.canvas_width, sy = overlay.height / lastHeader.canvas_height;
+  drawHandles(g, lastHeader.projection, info.scan, state, sx, sy, dpr);
+  const c = state.planes && state.cross && project(lastHeader.projection, state.cross);
+  if (c) {
+    g.strokeStyle = '#ff0';
+    g.lineWidth = 2 * dpr;
+    g.beginPath();
+    g.arc(c[0] * sx, c[1] * sy, 5 * dpr, 0, 2 * Math.PI);
+    g.stroke();
+  }
+}
+
+// The 3D canvas pixel (of the last frame) under a pointer event.
+function framePixel(e) {
+  const r = canvas.getBoundingClientRect(), h = lastHeader;
+  return [(e.clientX - r.left) * (h.canvas_width / r.width), (e.clientY - r.top) * (h.canvas_height / r.height)];
+}
+
+// Asks the server which surface point pixel (x, y) of the current view shows (the reply moves
+// the crosshair, onText).
+function sendPick(x, y) {
+  const { width, height } = canvasSize();
+  const px = Math.max(0, Math.min(width - 1, Math.floor(x))), py = Math.max(0, Math.min(height - 1, Math.floor(y)));
+  sliceApp.send({ ...viewMessage(state, ++seq, false, width, height), type: 'pick', x: px, y: py });
 }
 
 let roiAsked = false;  // an roi request is in flight
@@ -281,14 +328,23 @@ function effectiveWindowLevel() {
 
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('pointerdown', (e) => {
-  const kind = dragKind(e);
+  // A crop or clip handle under the pointer takes the drag before the camera does.
+  const grab = e.button === 0 && lastHeader && lastHeader.projection && info && info.scan &&
+    handleAt(lastHeader.projection, info.scan, state, ...framePixel(e), HANDLE_PX * (lastHeader.canvas_width / canvas.clientWidth) * 1.5);
+  const kind = grab ? grab.kind : dragKind(e);
   if (!kind) return;
   e.preventDefault();
   canvas.setPointerCapture(e.pointerId);
-  drag = { kind, x: e.clientX, y: e.clientY, wl: effectiveWindowLevel() };
+  drag = { kind, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, wl: effectiveWindowLevel(),
+    pick: e.button === 0 && (e.ctrlKey || e.metaKey) && !grab, key: grab && grab.key,
+    crop: [...(state.crop || fullCrop(info.scan))] };
 });
 canvas.addEventListener('pointermove', (e) => {
   if (!drag) return;
+  if (drag.pick) {  // a ctrl/cmd-click until it moves: then it is the zoom drag
+    if (Math.hypot(e.clientX - drag.x0, e.clientY - drag.y0) < 4) return;
+    drag.pick = false;
+  }
   const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
   drag.x = e.clientX;
   drag.y = e.clientY;
@@ -305,10 +361,27 @@ canvas.addEventListener('pointermove', (e) => {
     drag.wl = [Math.max(1, w + dx * k * 2), l - dy * k * 2];
     setWindowLevel(...drag.wl);
     syncControls();
+  } else if (drag.kind === 'crop' || drag.kind === 'clip') {
+    const f = lastHeader.canvas_width / canvas.clientWidth, pr = lastHeader.projection;
+    if (drag.kind === 'crop') {
+      drag.crop = dragFace(info.scan, drag.crop, drag.key, pr, dx * f, dy * f);
+      state.crop = roundedCrop(drag.crop);
+    } else {
+      const centre = clipCentre(clipPolygon(info.scan, state.clip));
+      if (centre) state.clip = dragClip(state.clip, centre, pr, dx * f, dy * f, mmPerFramePixel());
+    }
+    syncControls();
+    drawOutlines();
   }
   request(true, e.timeStamp || performance.now());
 });
-const endDrag = () => { if (drag) { drag = null; request(false); } };
+const endDrag = (e) => {
+  if (!drag) return;
+  const click = drag.pick && Math.hypot(e.clientX - drag.x0, e.clientY - drag.y0) < 4;
+  drag = null;
+  if (click && lastHeader) return sendPick(...framePixel(e));
+  request(false);
+};
 canvas.addEventListener('pointerup', endDrag);
 canvas.addEventListener('pointercancel', endDrag);
 canvas.addEventListener('wheel', (e) => {
@@ -325,8 +398,16 @@ for (const p of Object.values(panes)) {
 }
 
 function resetCamera() {
-  Object.assign(state, { az: 0, el: 0, zoom: 1, pan: [0, 0] });
+  Object.assign(state, { az: 0, el: 0, zoom: 1, pan: [0, 0], oc: null });
   request(false);
+}
+
+// About how many mm one pixel of the 3D frame spans at the volume's centre depth (the clip
+// plane's drag when it faces the eye).
+function mmPerFramePixel() {
+  const sc = info.scan, h = lastHeader.canvas_height;
+  const size = Math.hypot(...sc.dims.map((n, a) => n * sc.spacing[a]));
+  return size / (h * Math.max(0.05, state.zoom));
 }
 
 // ---- controls -----------------------------------------------------------------------------
@@ -344,6 +425,9 @@ function syncEditor(options) {
   const points = state.tf ||
     (p ? remapPoints(p.points, p.lo, p.hi, l - w / 2, l + w / 2) : [[l - w / 2, 0, 0, 0, 0], [l + w / 2, 1, 1, 1, 0.08]]);
   tfEditor.set(points, info.scan.histogram, options);
+  const sc = info.scan;
+  goEditor.set(state.go ?? (p && p.gradient_opacity) ?? [],
+    (sc.value_max - sc.value_min) / Math.min(...sc.spacing) / 8);
 }
 
 // A custom tf moves with the window, as a preset does on the server.
@@ -362,14 +446,16 @@ function fillSelect(select, values, current) {
   select.value = current;
 }
 
-// The preset menu grouped as a clinician looks for them: CT, MR, then the grey ramps and the
-// editable ones.
-function fillPresets(select, names, current) {
-  const group = (n) => (/^ct-/i.test(n) ? 'CT' : /^mr-/i.test(n) ? 'MR' : /^gray|^window$/.test(n) ? 'grey' : 'edit');
-  select.replaceChildren(...['CT', 'MR', 'grey', 'edit'].map((label) => {
+// The preset menu grouped as a clinician looks for them: CT, MR, the imported clinical set
+// (Slicer's, by its own groups), then the grey ramps and the editable ones.
+const PRESET_GROUPS = ['CT', 'MR', 'clinical CT', 'clinical MR', 'clinical other', 'grey', 'edit'];
+function fillPresets(select, presets, current) {
+  const group = (p) => p.group ||
+    (/^ct-/i.test(p.name) ? 'CT' : /^mr-/i.test(p.name) ? 'MR' : /^gray|^window$/.test(p.name) ? 'grey' : 'edit');
+  select.replaceChildren(...PRESET_GROUPS.map((label) => {
     const g = document.createElement('optgroup');
     g.label = label;
-    g.append(...names.filter((n) => group(n) === label).map((n) => new Option(n, n)));
+    g.append(...presets.filter((p) => group(p) === label).map((p) => new Option(p.name, p.name)));
     return g;
   }).filter((g) => g.children.length));
   select.value = current;
@@ -386,7 +472,9 @@ function syncControls() {
   $('d2').value = state.d2;
   $('distance').value = state.distance;
   $('crop').value = state.crop ? state.crop.join(',') : '';
-  $('clip').value = state.clip ? state.clip.join(',') : '';
+  $('clip').value = state.clip ? state.clip.map((x) => Number(x.toFixed(3))).join(',') : '';
+  $('edit-crop').checked = state.editCrop;
+  $('edit-clip').checked = state.editClip;
   syncSliceControls();
 }
 
@@ -426,7 +514,13 @@ function bindControls() {
     }
     state.preset = $('preset').value;
     state.tf = null;
+    state.go = null;  // the preset's own gradient opacity
     state.window = state.level = null;  // each preset starts at its own window
+    // A clinical MIP or X-ray preset is a projection: switch to its blend mode (and back to the
+    // server's default for a composite one after a projection).
+    const p = presetInfo(), projection = (m) => m === 'mip' || m === 'aip';
+    if (p && p.mode && projection(p.mode)) state.mode = p.mode;
+    else if (projection(state.mode)) state.mode = defaultState().mode;
     syncControls();
     syncEditor();
   }));
@@ -458,15 +552,33 @@ function bindControls() {
       message(location.href);  // no clipboard permission: show it to copy by hand
     }
   });
-  $('scan').addEventListener('change', async () => {
-    const path = $('scan').value;
+  const openFile = async (path, as) => {
     if (!path) return;
-    const r = await fetch(withToken(`/api/open?path=${encodeURIComponent(path)}`));
+    const r = await fetch(withToken(`/api/open?path=${encodeURIComponent(path)}&as=${as}`));
     const body = await r.json();
     if (!r.ok) return message(body.error);
-    message(`loading ${path}…`);
-    waitForScan();
+    message(`loading ${path}${as === 'labels' ? ' as labels' : ''}…`);
+    waitForScan(as === 'labels');
+  };
+  $('scan').addEventListener('change', () => openFile($('scan').value, 'scan'));
+  $('labels-file').addEventListener('change', () => openFile($('labels-file').value, 'labels'));
+  $('orbit-centre').addEventListener('click', () => {
+    if (!state.cross) return;
+    state.oc = [...state.cross];
+    state.pan = [0, 0];
+    request(false);
   });
+  $('edit-crop').addEventListener('change', () => { state.editCrop = $('edit-crop').checked; drawOutlines(); });
+  $('edit-clip').addEventListener('change', () => {
+    state.editClip = $('edit-clip').checked;
+    if (state.editClip && !state.clip) return clipFacingView();
+    drawOutlines();
+  });
+  $('clip-face').addEventListener('click', clipFacingView);
+  $('crop-clear').addEventListener('click', () => { state.crop = null; syncControls(); drawOutlines(); request(false); });
+  $('clip-clear').addEventListener('click', () => { state.clip = null; syncControls(); drawOutlines(); request(false); });
+  $('go-reset').addEventListener('click', () => { state.go = null; syncEditor({ keepZoom: true }); request(false); });
+  $('go-off').addEventListener('click', () => { state.go = []; syncEditor({ keepZoom: true }); request(false); });
   new ResizeObserver(() => { request(false); drawOutlines(); }).observe(canvas);
   window.addEventListener('hashchange', () => {
     state = stateFromHash();
@@ -505,6 +617,16 @@ function bindControls() {
   $('orient-code').addEventListener('change', () => { if ($('orient-code').value) orient({ code: $('orient-code').value }); });
   for (const b of document.querySelectorAll('[data-flip]')) b.addEventListener('click', () => orient({ flips: [b.dataset.flip] }));
   $('slice-level').addEventListener('change', sliceWl);
+}
+
+// A clip plane through the crosshair facing the camera of the last frame, edited in 3D.
+function clipFacingView() {
+  if (!lastHeader || !lastHeader.projection || !state.cross) return;
+  state.clip = clipFacingCamera(lastHeader.projection, state.cross).map((x) => Number(x.toFixed(4)));
+  state.editClip = true;
+  syncControls();
+  drawOutlines();
+  request(false);
 }
 
 function download(blob, suffix) {
@@ -575,15 +697,17 @@ async function loadInfo() {
   }
   if (info.scan && !state.cross) state.cross = centreVoxelWorld(info.scan);
   fillLabelPanel($('labels-section'), info.scan && info.scan.labels, state, () => sliceChanged('labels', false));
-  const presets = info.presets.map((p) => p.name).concat(['window', 'custom']);
-  fillPresets($('preset'), presets, state.preset);
+  fillPresets($('preset'), info.presets.concat([{ name: 'window' }, { name: 'custom' }]), state.preset);
   fillSelect($('mode'), info.modes, state.mode);
   fillSelect($('distance'), info.distances, state.distance);
   $('scan').parentElement.hidden = !info.file_picker;
+  $('labels-file-row').hidden = !info.file_picker || !info.scan;
   if (info.file_picker) {
     const s = await (await fetch(withToken('/api/scans'))).json();
     const entries = (s.scans || []).map((e) => ({ label: e.path, value: e.path }));
     fillSelect($('scan'), [{ label: info.scan ? `(${info.scan.name})` : '(pick a scan)', value: '' }, ...entries], '');
+    const now = info.scan && info.scan.labels ? `(${info.scan.labels.name})` : '(none)';
+    fillSelect($('labels-file'), [{ label: now, value: '' }, ...entries], '');
   }
   if (info.load_error) message(info.load_error);
   if (info.scan) $('orient-now').textContent = `now ${info.scan.orientation}`;
@@ -592,7 +716,9 @@ async function loadInfo() {
   return info;
 }
 
-async function waitForScan() {
+// Waits for the scan the loader is preparing; `keepView` (a label map added to this scan) keeps
+// the camera, crosshair and settings, a new scan starts from the defaults.
+async function waitForScan(keepView = false) {
   const before = info && info.scan ? info.scan.id : 0;
   for (let i = 0; i < 600; ++i) {
     await new Promise((r) => setTimeout(r, 250));
@@ -600,8 +726,11 @@ async function waitForScan() {
     if (now.load_error) return;
     if (now.scan && now.scan.id !== before && !now.loading) {
       message('');
-      Object.assign(state, defaultState(), { mode: state.mode, layout: state.layout });
-      state.cross = centreVoxelWorld(now.scan);
+      if (keepView && now.scan.labels) state.mode = 'fixed';  // label surfaces draw in the fixed mode
+      else {
+        Object.assign(state, defaultState(), { mode: state.mode, layout: state.layout });
+        state.cross = centreVoxelWorld(now.scan);
+      }
       fillLabelPanel($('labels-section'), now.scan.labels, state, () => sliceChanged('labels', false));
       syncControls();
       syncEditor();

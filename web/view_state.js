@@ -1,6 +1,7 @@
 // All view state, and its round trip through the URL hash so a view can be shared or reloaded.
 // #az=..&el=..&zoom=..&pan=x,y&mode=das&preset=ct-bone&wl=W,L&iso=T&d1=..&d2=..&dist=none
 //  &crop=x0,x1,y0,y1,z0,z1&clip=nx,ny,nz,d&tf=v,r,g,b,a;v,r,g,b,a...
+//  &oc=x,y,z (orbit about this world point)&go=m,o;m,o... (gradient opacity; go=none: off)
 // and the slice panes': &layout=2x2|3d|axial|coronal|sagittal&cross=x,y,z (LPS mm)&sw=W,L
 //  &slab=mm&slabmode=mip|minip|mean&tool=cross|distance|roi&planes=1
 //  &meas=PLANE:x,y,z,x,y,z&roi=PLANE:x,y,z,radius&lbl=0&lfill=A&lstyle=K:rrggbb:opacity:visible;...
@@ -20,7 +21,8 @@ export function defaultState() {
   return { az: 0, el: 0, zoom: 1, pan: [0, 0], mode: d.mode, preset: '', window: null, level: null,
     iso: null, d1: d.d1, d2: d.d2, distance: d.distance, crop: null, clip: null, tf: null,
     layout: '2x2', cross: null, sw: null, slab: 0, slabMode: 'mip', tool: 'cross', planes: false,
-    meas: null, roi: null, labels: { show: true, fill: 0.4, styles: {} } };
+    meas: null, roi: null, labels: { show: true, fill: 0.4, styles: {} },
+    oc: null, go: null, editCrop: false, editClip: false };
 }
 
 export const LAYOUTS = ['2x2', '3d', 'axial', 'coronal', 'sagittal'];
@@ -118,6 +120,12 @@ export function parseHash(hash) {
     const pts = q.get('tf').split(';').map((p) => numbers(p, 5));
     s.tf = pts.length >= 1 && pts.every(Boolean) ? pts : null;
   }
+  if (q.has('oc')) s.oc = numbers(q.get('oc'), 3);
+  if (q.get('go') === 'none') s.go = [];
+  else if (q.has('go')) {
+    const pts = q.get('go').split(';').map((p) => numbers(p, 2));
+    s.go = pts.every((p) => p && p[0] >= 0 && p[1] >= 0 && p[1] <= 1) ? pts : null;
+  }
   s.el = Math.max(-90, Math.min(90, s.el));
   parseSliceState(q, s);
   return s;
@@ -140,6 +148,8 @@ export function toHash(s) {
   if (s.crop) q.set('crop', s.crop.join(','));
   if (s.clip) q.set('clip', s.clip.join(','));
   if (s.tf) q.set('tf', s.tf.map((p) => p.map((x) => r(x, 4)).join(',')).join(';'));
+  if (s.oc) q.set('oc', s.oc.map((x) => r(x, 3)).join(','));
+  if (s.go) q.set('go', s.go.length ? s.go.map((p) => [r(p[0], 2), r(p[1], 4)].join(',')).join(';') : 'none');
   sliceStateToHash(s, q);
   return '#' + q.toString().replaceAll('%2C', ',').replaceAll('%3B', ';').replaceAll('%3A', ':');
 }
@@ -147,7 +157,8 @@ export function toHash(s) {
 // The message the server renders (apps/serve/protocol.h).
 export function viewMessage(s, seq, moving, width, height) {
   return { type: 'view', seq, moving, width, height,
-    camera: { azimuth: s.az, elevation: s.el, zoom: s.zoom, pan: s.pan },
+    camera: { azimuth: s.az, elevation: s.el, zoom: s.zoom, pan: s.pan, centre: s.oc },
     mode: s.mode, preset: s.preset || null, window: s.window, level: s.level, iso: s.iso,
-    d1: s.d1, d2: s.d2, distance: s.distance, crop: s.crop, clip: s.clip, tf: s.tf, labels: labelsMessage(s) };
+    d1: s.d1, d2: s.d2, distance: s.distance, crop: s.crop, clip: s.clip, tf: s.tf, gradient_opacity: s.go,
+    labels: labelsMessage(s) };
 }

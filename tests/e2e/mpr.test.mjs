@@ -16,6 +16,7 @@ import { mkdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { args, check, failed, finish, launchChromium, need, needChromium, startServer } from './lib.mjs';
 import { BOXES, writePhantom, worldOfVoxel } from './phantom_files.mjs';
+import { differingPixels } from './page_pixels.mjs';
 
 const opt = args();
 needChromium(opt.chromium);
@@ -40,26 +41,6 @@ async function slicesAfter(page, after = 0, where = null) {
     });
   }, { after, where: where ? where.toString() : null }, { timeout: 60000 });
   return page.evaluate(() => window.dasray.seq);
-}
-
-// Counts the pixels where a pane's last PNG and a file's PNG differ (decoded without colour
-// management), or -1 when their sizes differ.
-function differingPixels(page, plane, file) {
-  return page.evaluate(async ({ plane, b64 }) => {
-    const decode = async (blob) => {
-      const bmp = await createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
-      const c = new OffscreenCanvas(bmp.width, bmp.height), g = c.getContext('2d');
-      g.drawImage(bmp, 0, 0);
-      return g.getImageData(0, 0, bmp.width, bmp.height);
-    };
-    const a = await window.dasray.panes[plane].pixels();
-    const b = await decode(await (await fetch(`data:image/png;base64,${b64}`)).blob());
-    if (a.width !== b.width || a.height !== b.height) return -1;
-    let n = 0;
-    for (let i = 0; i < a.data.length; i += 4)
-      if (a.data[i] !== b.data[i] || a.data[i + 1] !== b.data[i + 1] || a.data[i + 2] !== b.data[i + 2]) n += 1;
-    return n;
-  }, { plane, b64: readFileSync(file).toString('base64') });
 }
 
 function cliSlice(header, plane, extra = []) {
