@@ -70,7 +70,9 @@ const stats = (v) => ({ p50: f1(pct(v, 0.5)), p95: f1(pct(v, 0.95)) });
 const report = {
   scan: path.basename(scan), slice: `${axial.width}x${axial.height}`, slab_mm: slab, viewport: `${vw}x${vh}`,
   single_step: { steps: single.length, input_to_paint_ms: stats(single.map((f) => f.latency)),
-    send_to_paint_ms: stats(single.map((f) => f.round_trip)), server_queue_ms: stats(single.map((f) => f.queue_ms)),
+    send_to_paint_ms: stats(single.map((f) => f.round_trip)),
+    input_to_handler_ms: stats(single.map((f) => f.handler_delay)), send_to_arrival_ms: stats(single.map((f) => f.arrive_ms)),
+    arrival_to_paint_ms: stats(single.map((f) => f.after_arrive_ms)), server_queue_ms: stats(single.map((f) => f.queue_ms)),
     page_decode_ms: stats(single.map((f) => f.decode_ms)), page_draw_ms: stats(single.map((f) => f.draw_ms)),
     server_reslice_ms: stats(single.map((f) => f.render_ms)), server_png_ms: stats(single.map((f) => f.encode_ms)) },
   continuous: { wheel_events: k, slices_painted: cont.length, slices_per_s: f1(cont.length / span),

@@ -85,7 +85,7 @@ function connect() {
     requestSlices();
   };
   socket.onclose = () => { message('disconnected; retrying…'); setTimeout(connect, 1000); };
-  socket.onmessage = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data));
+  socket.onmessage = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data, performance.now()));
 }
 
 function onText(m) {
@@ -112,13 +112,13 @@ function onText(m) {
   }
 }
 
-async function onFrame(buffer) {
+async function onFrame(buffer, arrivedAt) {
   const view = new DataView(buffer);
   const n = view.getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
   if (header.type === 'slice') {
     const pane = panes[header.plane];
-    await pane.onSlice(header, new Uint8Array(buffer, 4 + n));
+    await pane.onSlice(header, new Uint8Array(buffer, 4 + n), arrivedAt);
     // The ROI reads the slice it is drawn on: ask again when that slice moved (or on load).
     if (state.roi && state.roi.plane === header.plane && (!pane.roi || pane.roi.position_mm !== header.position_mm) &&
         !roiAsked) sendRoi();
@@ -258,14 +258,28 @@ function sliceChanged(what, moving, plane) {
   if (what === 'sw' || what === 'slab' || what === 'labels') requestSlices();
   if (what === 'roi') sendRoi();
   if (what === 'labels') request(false);
-  redrawSlices();
-  drawOutlines();
-  syncSliceControls();
+  redrawSoon();
   clearTimeout(hashTimer);
   if (!moving) saveHash();
   else hashTimer = setTimeout(saveHash, 300);  // a scroll or drag has no "up" here: save when it pauses
 }
 let hashTimer = 0;
+
+// The panes' crosshair lines, the 3D overlay and the fields, redrawn once before the next
+// paint, after the request is on its way: a scroll step's slice (and the next input) need not
+// wait behind three canvases redrawn for each event. A pane whose slice is in flight redraws
+// when it lands.
+let redrawPending = false;
+function redrawSoon() {
+  if (redrawPending) return;
+  redrawPending = true;
+  requestAnimationFrame(() => {
+    redrawPending = false;
+    for (const p of Object.values(panes)) if (!p.inFlight) p.draw();
+    drawOutlines();
+    syncSliceControls();
+  });
+}
 
 function syncSliceControls() {
   $('slab').value = state.slab;

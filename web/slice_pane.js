@@ -47,8 +47,9 @@ export function createSlicePane(plane, el, app) {
     if (pane.inFlight) { pane.wanted = true; return; }
     pane.wanted = false;
     const seq = app.nextSeq();
-    pane.inFlight = { seq, at: performance.now(), inputAt: pane.pendingInput ?? performance.now() };
-    pane.pendingInput = null;
+    pane.inFlight = { seq, at: performance.now(), inputAt: pane.pendingInput ?? performance.now(),
+      handledAt: pane.pendingHandled ?? performance.now() };
+    pane.pendingInput = pane.pendingHandled = null;
     app.send(sliceMessage(app.state, seq, plane, position(), encoding));
   };
 
@@ -59,7 +60,8 @@ export function createSlicePane(plane, el, app) {
   };
 
   // bytes: the PNG, or the raw pixels (header.channels per pixel).
-  pane.onSlice = async (header, bytes) => {
+  // arrivedAt: when the socket handed the message over (the benchmark splits the time there).
+  pane.onSlice = async (header, bytes, arrivedAt = performance.now()) => {
     const sent = pane.inFlight && pane.inFlight.seq === header.seq ? pane.inFlight : null;
     const t0 = performance.now();
     // Raw pixels go straight into a canvas of the slice's size (putImageData, ~1 ms at 512x512);
@@ -86,7 +88,8 @@ export function createSlicePane(plane, el, app) {
       pane.draw();
       const now = performance.now();
       pane.frames.push({ seq: header.seq, at: now, latency: sent ? now - sent.inputAt : null,
-        round_trip: sent ? now - sent.at : null, render_ms: header.render_ms, encode_ms: header.encode_ms,
+        round_trip: sent ? now - sent.at : null, handler_delay: sent ? sent.handledAt - sent.inputAt : null,
+        arrive_ms: sent ? arrivedAt - sent.at : null, after_arrive_ms: now - arrivedAt, render_ms: header.render_ms, encode_ms: header.encode_ms,
         queue_ms: header.queue_ms, decode_ms: t1 - t0, draw_ms: now - t1, position: header.position_mm,
         index: header.index });
       if (pane.frames.length > 2000) pane.frames.shift();
@@ -154,6 +157,7 @@ export function createSlicePane(plane, el, app) {
   pane.step = (steps, inputAt = performance.now()) => {
     if (!pane.header || !app.state.cross) return;
     pane.pendingInput ??= inputAt;
+    pane.pendingHandled ??= performance.now();
     const axis = PLANES[plane].axis, next = steppedPosition(pane.header, position(), steps);
     app.state.cross = add(app.state.cross, scale(axis, next - position()));
     app.changed('step', true, plane);

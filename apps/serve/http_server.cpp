@@ -40,6 +40,12 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void run(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kMaxMessageBytes);
+    // A frame goes out as one WebSocket frame (not Beast's default 4 KB fragments) on a socket
+    // without Nagle's delay: fragments waiting for the page's delayed ACKs cost a scroll step
+    // ~40 ms on localhost (bench/serve_scroll.mjs).
+    ws_.auto_fragment(false);
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (!ec) self->read();
     });
