@@ -78,10 +78,12 @@ function connect() {
   const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
   socket = new WebSocket(url);
   socket.binaryType = 'arraybuffer';
-  socket.onopen = () => {
+  socket.onopen = async () => {
+    performance.mark('dasray-socket-open');  // bench/serve_first_picture.mjs reads the marks
+    await infoLoaded;  // the socket opens while /api/info loads: the requests need its state
     inFlight = null;
     for (const p of Object.values(panes)) p.inFlight = null;
-    request(false);
+    requestFirst();
     requestSlices();
   };
   socket.onclose = () => { message('disconnected; retrying…'); setTimeout(connect, 1000); };
@@ -163,6 +165,13 @@ function paint(bitmap, header) {
   ctx2d.imageSmoothingEnabled = true;
   ctx2d.imageSmoothingQuality = 'high';
   ctx2d.drawImage(bitmap, 0, 0, canvas.width, canvas.height);
+}
+
+// The first picture of a connection: a reduced (moving) frame at once, then the full still one
+// when it lands (asked together, the still one would cancel it on the server).
+function requestFirst() {
+  request(true);
+  if (inFlight && inFlight.moving) wanted = { moving: false, inputAt: inFlight.inputAt };
 }
 
 function landed() {
@@ -701,6 +710,7 @@ async function saveLayout(scale, overlays) {
 async function loadInfo() {
   const r = await fetch(withToken('/api/info'));
   info = await r.json();
+  performance.mark('dasray-info');
   if (!state) {  // the first answer: the defaults and limits come from the server
     setServerInfo(info);
     setTfPointLimit(info.limits.max_tf_points);
@@ -727,6 +737,7 @@ async function loadInfo() {
   if (info.scan) $('orient-now').textContent = `now ${info.scan.orientation}`;
   syncControls();
   syncEditor();
+  performance.mark('dasray-info-shown');
   return info;
 }
 
@@ -754,5 +765,7 @@ async function waitForScan(keepView = false) {
   }
 }
 
+// The page's two first steps at once: /api/info (the state and controls) and the socket.
 bindControls();
-loadInfo().then(connect);
+const infoLoaded = loadInfo();
+connect();

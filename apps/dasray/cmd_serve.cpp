@@ -8,6 +8,7 @@
 #include "dasray/error.h"
 #include "dasray/names.h"
 #include "http_server.h"
+#include "http_routes.h"
 #include "server_context.h"
 #include "volume_source.h"
 
@@ -49,6 +50,7 @@ int run_serve(const ServeOptions& o) {
     std::fprintf(stderr, "dasray serve: %s loaded in %.0f ms, prepared in %.0f ms\n", scan->name.c_str(),
                  scan->load_ms, scan->preprocess_ms);
     ctx.store().set(std::move(scan));
+    serve::warm_info(ctx);
   } else if (!o.labels.empty()) {
     throw Error(ErrorKind::argument, "--labels needs the scan they belong to (FILE, DIR or --phantom NAME)");
   } else if (!options.root) {

@@ -1,5 +1,7 @@
 #include "http_routes.h"
 
+#include <mutex>
+
 #include <nlohmann/json.hpp>
 
 #include "access_policy.h"
@@ -63,11 +65,25 @@ json presets_json(const Volume& volume) {
   return list;
 }
 
+// The presets of the scan being viewed, built once per scan: the percentile ones read the
+// whole volume's histogram, and /api/info is on the way to the first picture.
+json presets_of(const LoadedScan& scan) {
+  static std::mutex mutex;
+  static int id = -1;
+  static json cached;
+  std::lock_guard lock(mutex);
+  if (id != scan.id) {
+    cached = presets_json(scan.volume);
+    id = scan.id;
+  }
+  return cached;
+}
+
 Reply info(ServerContext& ctx) {
   const auto scan = ctx.store().current();
   json j = protocol_info(ctx.options().view_defaults);
   j.update({{"scan", scan ? scan_info(*scan) : json(nullptr)},
-            {"presets", scan ? presets_json(scan->volume) : json::array()},
+            {"presets", scan ? presets_of(*scan) : json::array()},
             {"file_picker", ctx.options().root.has_value()}});
   j.update(ctx.load_state());
   return json_reply(200, j);
@@ -82,6 +98,10 @@ Reply scans(ServerContext& ctx) {
 }
 
 }  // namespace
+
+void warm_info(ServerContext& ctx) {
+  if (const auto scan = ctx.store().current()) presets_of(*scan);
+}
 
 Target parse_target(std::string_view target) {
   Target t;

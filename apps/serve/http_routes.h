@@ -30,4 +30,8 @@ struct Reply {
 // JSON {"error": "..."} with 400, 403 or 404; nothing here throws.
 Reply route(const std::string& method, const Target& target, ServerContext& ctx);
 
+// Builds what /api/info keeps for the current scan (its presets), so the first page's answer
+// does not wait for it; `dasray serve` calls it once the scan is loaded.
+void warm_info(ServerContext& ctx);
+
 }  // namespace dasray::serve
