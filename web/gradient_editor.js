@@ -37,6 +37,7 @@ export function createGradientEditor(canvas, onChange) {
   const hit = (x, y) => points.findIndex(([m, o]) => Math.hypot(toX(m) - x, toY(o) - y) <= HIT);
 
   function draw() {
+    if (!canvas.clientWidth) return;
     const dpr = sizeCanvas();
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
     const w = canvas.clientWidth, h = canvas.clientHeight;
@@ -64,6 +65,8 @@ export function createGradientEditor(canvas, onChange) {
   const emit = (moving) => { draw(); onChange(points.map((p) => [...p]), moving); };
   const local = (e) => { const r = canvas.getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; };
 
+  // Drawn again when it gets a size (the TF panel opens hidden).
+  new ResizeObserver(() => draw()).observe(canvas);
   canvas.addEventListener('contextmenu', (e) => e.preventDefault());
   canvas.addEventListener('pointerdown', (e) => {
     e.preventDefault();
