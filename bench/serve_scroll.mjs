@@ -66,7 +66,8 @@ await page.waitForTimeout(300);
 const cont = (await framesSince(start)).filter((f) => f.latency != null);
 const span = cont.length > 1 ? (cont.at(-1).at - cont[0].at) / 1000 : NaN;
 const f1 = (x) => Number(x.toFixed(1));
-const stats = (v) => ({ p50: f1(pct(v, 0.5)), p95: f1(pct(v, 0.95)) });
+// Fields an older page does not report are left out (null).
+const stats = (v) => { v = v.filter((x) => x != null); return v.length ? { p50: f1(pct(v, 0.5)), p95: f1(pct(v, 0.95)) } : null; };
 const report = {
   scan: path.basename(scan), slice: `${axial.width}x${axial.height}`, slab_mm: slab, viewport: `${vw}x${vh}`,
   single_step: { steps: single.length, input_to_paint_ms: stats(single.map((f) => f.latency)),
