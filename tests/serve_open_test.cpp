@@ -61,3 +61,44 @@ TEST(ServerOpen, LoadsAScanUnderRootAndReportsAFailedOne) {
   EXPECT_THROW(ctx.open("missing.nrrd"), Error);
   fs::remove_all(root);
 }
+
+// A label map through the file picker (ServerContext::open_labels): read onto the current scan,
+// which keeps its voxels; refused without a scan or for a missing file; a non-integer map leaves
+// a load_error naming it.
+TEST(ServerOpen, OpensALabelMapForTheCurrentScan) {
+  const fs::path root = test::temp_dir() / "open_labels_root";
+  fs::create_directories(root);
+  write_nrrd(root / "box.nrrd", make_box({16, 12, 10}, {4, 3, 2}, {9, 8, 6}));
+  Volume labels = make_box({16, 12, 10}, {4, 3, 2}, {9, 8, 6});
+  write_nrrd(root / "labels.nrrd", labels);
+  write_nrrd(root / "ramp.nrrd", make_ramp({16, 12, 10}, 0.25, {0.5, 0, 0}));  // not integer labels
+
+  ServerOptions options;
+  options.root = root;
+  ServerContext ctx(options);
+  EXPECT_THROW(ctx.open_labels("labels.nrrd"), Error);  // no scan yet
+  ctx.open("box.nrrd");
+  wait_loaded(ctx);
+  const int scan_id = ctx.store().current()->id;
+
+  ctx.open_labels("labels.nrrd");
+  const nlohmann::json done = wait_loaded(ctx);
+  EXPECT_TRUE(done["load_error"].is_null()) << done.dump();
+  const auto scan = ctx.store().current();
+  ASSERT_NE(scan->labels, nullptr);
+  EXPECT_GT(scan->id, scan_id);  // frames tell the page the scan changed
+  EXPECT_EQ(scan->name, "box.nrrd");
+  EXPECT_EQ(scan->labels->present, std::vector<int>{1});
+  EXPECT_EQ(scan->labels->on_scan_grid.value_at(5, 4, 3), 1);
+  EXPECT_EQ(scan->labels->on_scan_grid.value_at(0, 0, 0), 0);
+
+  ctx.open_labels("ramp.nrrd");
+  const nlohmann::json failed = wait_loaded(ctx);
+  ASSERT_TRUE(failed["load_error"].is_string()) << failed.dump();
+  EXPECT_NE(failed["load_error"].get<std::string>().find("ramp.nrrd"), std::string::npos) << failed.dump();
+  EXPECT_NE(ctx.store().current()->labels, nullptr);  // the good map stays
+
+  EXPECT_THROW(ctx.open_labels("missing.nrrd"), Error);
+  EXPECT_THROW(ctx.open_labels("../outside.nrrd"), Error);
+  fs::remove_all(root);
+}
