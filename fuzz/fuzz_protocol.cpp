@@ -58,7 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (m.type == "open") {
       check_path_stays_inside(m.open.path);
     } else {
-      (void)dasray::serve::render_params_for(m.view);
+      (void)dasray::serve::render_params_for(m.view, volume);  // with the orbit centre's fit
       (void)dasray::serve::transfer_function_for(m.view, volume, "");
     }
   } catch (const dasray::Error&) {
