@@ -120,6 +120,19 @@ TEST(Routes, FilePickerRefusesTraversalWithAClearMessage) {
   }
   EXPECT_EQ(route("GET", parse_target("/api/open?path=missing.nii"), ctx).status, 400);
   EXPECT_EQ(route("GET", parse_target("/api/open"), ctx).status, 400);
+  // A label map goes through the same guard; with no scan loaded it is refused, and "as" must
+  // name scan or labels.
+  for (const char* bad : {"/api/open?path=..%2Fsecret.nii&as=labels", "/api/open?path=../secret.nii&as=labels"}) {
+    const Reply r = route("GET", parse_target(bad), ctx);
+    EXPECT_EQ(r.status, 400) << bad;
+    EXPECT_NE(r.body.find("refused"), std::string::npos) << r.body;
+  }
+  const Reply no_scan = route("GET", parse_target("/api/open?path=a.nrrd&as=labels"), ctx);
+  EXPECT_EQ(no_scan.status, 400);
+  EXPECT_NE(no_scan.body.find("no scan"), std::string::npos) << no_scan.body;
+  const Reply bad_as = route("GET", parse_target("/api/open?path=a.nrrd&as=mask"), ctx);
+  EXPECT_EQ(bad_as.status, 400);
+  EXPECT_NE(bad_as.body.find("'as'"), std::string::npos) << bad_as.body;
 }
 
 TEST(Routes, ParseTargetDecodesThePathAndQuery) {

@@ -39,10 +39,10 @@ void ServerContext::open(const std::string& relative) {
 
 void ServerContext::open_labels(const std::string& relative) {
   if (!options_.root) throw Error(ErrorKind::argument, "no --root was given: the file picker is off");
-  const auto scan = store_.current();
-  if (!scan) throw Error(ErrorKind::argument, "no scan to add labels to: open a scan first");
   const std::filesystem::path path = resolve_under_root(*options_.root, relative);
   if (!std::filesystem::exists(path)) throw Error(ErrorKind::argument, "'" + relative + "' does not exist");
+  const auto scan = store_.current();
+  if (!scan) throw Error(ErrorKind::argument, "no scan to add labels to: open a scan first");
   start_loading(relative + " (labels)", [scan, path](int id) {
     ScanExtras extras;
     extras.labels = load_scan_labels(path, {}, scan->volume);
