@@ -79,7 +79,7 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
 nlohmann::json pick_reply(const LoadedScan& scan, const ViewRequest& view, const PickRequest& pick) {
   const RenderParams p = render_params_for(view, scan.volume);
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
-  const SurfacePick hit = pick_surface(scan.volume, tf, p, pick.x, pick.y, &scan.cells);
+  const SurfacePick hit = pick_surface(*scan.prepared, tf, p, pick.x, pick.y);
   nlohmann::json j{{"type", "pick"}, {"seq", view.seq}, {"hit", hit.hit}, {"isovalue", hit.isovalue},
                    {"scan_id", scan.id}};
   if (hit.hit) {

@@ -3,6 +3,7 @@
 // first crossing of the isovalue along that pixel's ray -- the hit the iso and DAS-iso modes
 // draw, and the surface a DAS render shows. The viewer moves its crosshair there.
 #include "dasray/camera.h"
+#include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/transfer_function.h"
 #include "dasray/volume.h"
@@ -20,7 +21,9 @@ struct SurfacePick {
 // clip; the isovalue is params.isovalue, else the TF's first opaque value, as render() chooses):
 // renders that view in the iso mode and reads the pixel's depth, so the point is exactly where
 // the renderer finds the surface. Throws argument when the pixel is outside the image.
-SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const RenderParams& params, int px, int py,
-                         const MacrocellGrid* cells = nullptr);
+// The prepared form reuses the volume's kept macrocells (an interactive caller keeps one).
+SurfacePick pick_surface(const PreparedVolume& volume, const TransferFunction& tf, const RenderParams& params, int px,
+                         int py);
+SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const RenderParams& params, int px, int py);
 
 }  // namespace dasray

@@ -7,8 +7,9 @@
 
 namespace dasray {
 
-SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const RenderParams& params, int px, int py,
-                         const MacrocellGrid* cells) {
+SurfacePick pick_surface(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params, int px,
+                         int py) {
+  const Volume& volume = prepared.volume();
   if (px < 0 || py < 0 || px >= params.width || py >= params.height)
     throw Error(ErrorKind::argument, "pick at pixel (" + std::to_string(px) + ", " + std::to_string(py) +
                                          ") is outside the " + std::to_string(params.width) + "x" +
@@ -21,7 +22,7 @@ SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const
   p.labels = nullptr;
   p.enhance = false;
   p.cancel = nullptr;
-  const RenderResult r = render(volume, tf, p, nullptr, cells);
+  const RenderResult r = render(prepared, tf, p);
   SurfacePick pick;
   pick.isovalue = r.stats.isovalue;
   const float depth = r.depth_mm[std::size_t(py) * p.width + px];
@@ -31,6 +32,10 @@ SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const
   pick.depth_mm = depth;
   pick.point_mm = ray.origin + ray.direction * double(depth);
   return pick;
+}
+
+SurfacePick pick_surface(const Volume& volume, const TransferFunction& tf, const RenderParams& params, int px, int py) {
+  return pick_surface(PreparedVolume::borrow(volume), tf, params, px, py);
 }
 
 }  // namespace dasray
