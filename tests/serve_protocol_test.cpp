@@ -199,3 +199,71 @@ TEST(Protocol, PickNamesAPixelOfItsView) {
   EXPECT_TRUE(parse_client_message(R"({"type":"open","path":"a.nrrd","labels":true})").open.labels);
   EXPECT_NE(refusal(R"({"type":"open","path":"a.nrrd","labels":"yes"})").find("'labels'"), std::string::npos);
 }
+
+// Issue 13's sampling options in the viewer: pre-integration, the DAS rule with its tolerance,
+// and the reconstruction filter reach the render parameters; bad values are refused naming the
+// field; combinations the library refuses come back as render()'s own message.
+TEST(Protocol, SamplingOptionsReachTheRenderParameters) {
+  const ViewRequest v = parse_client_message(
+      R"({"type":"view","mode":"das","preintegrate":true,"das_rule":"bounded","das_tolerance":0.004,"d2":3,"filter":"nearest"})")
+                            .view;
+  const RenderParams p = render_params_for(v);
+  EXPECT_TRUE(p.preintegrate);
+  EXPECT_EQ(p.das.rule, DasRule::bounded);
+  EXPECT_FLOAT_EQ(p.das.tolerance, 0.004f);
+  EXPECT_FLOAT_EQ(p.das.d2, 3.0f);
+  EXPECT_EQ(p.filter, Filter::nearest);
+  for (const auto& [name, filter] : kFilterNames)
+    EXPECT_EQ(render_params_for(parse_client_message(R"({"type":"view","filter":")" + std::string(name) + R"("})").view).filter,
+              filter)
+        << name;
+  // Left out: the library's defaults (paper rule, its tolerance, trilinear, no pre-integration).
+  const RenderParams d = render_params_for(parse_client_message(R"({"type":"view","filter":null})").view);
+  const RenderParams library;
+  EXPECT_FALSE(d.preintegrate);
+  EXPECT_EQ(d.das.rule, DasRule::paper);
+  EXPECT_EQ(d.das.tolerance, library.das.tolerance);
+  EXPECT_EQ(d.filter, Filter::trilinear);
+  // A clinical preset brings its interpolation; the view's filter overrides it.
+  ViewRequest clinical = parse_client_message(R"({"type":"view","preset":"CT-Bone","filter":"cubic"})").view;
+  EXPECT_EQ(render_params_for(clinical).filter, Filter::cubic);
+  clinical.filter.clear();
+  EXPECT_EQ(render_params_for(clinical).filter, Filter::trilinear);  // CT-Bone's interpolation="1"
+}
+
+TEST(Protocol, RefusesBadSamplingOptionsNamingTheField) {
+  EXPECT_NE(refusal(R"({"type":"view","preintegrate":"yes"})").find("'preintegrate'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","preintegrate":1})").find("'preintegrate'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","das_rule":"fast"})").find("'das_rule'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","das_rule":3})").find("'das_rule'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","das_tolerance":0})").find("'das_tolerance'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","das_tolerance":1.5})").find("'das_tolerance'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","das_tolerance":"small"})").find("'das_tolerance'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","filter":"lanczos"})").find("'filter'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"type":"view","filter":true})").find("'filter'"), std::string::npos);
+  // The edges of the ranges are accepted.
+  EXPECT_FLOAT_EQ(parse_client_message(R"({"type":"view","das_tolerance":1e-6})").view.das_tolerance, 1e-6f);
+  EXPECT_FLOAT_EQ(parse_client_message(R"({"type":"view","das_tolerance":1})").view.das_tolerance, 1.0f);
+}
+
+TEST(Protocol, TheLibrarysRefusalsOfACombinationReachTheView) {
+  const Volume v = make_shepp_logan(16);
+  const auto render_message = [&](const std::string& text) -> std::string {
+    const ViewRequest view = parse_client_message(text).view;
+    RenderParams p = render_params_for(view, v);
+    p.width = p.height = 16;
+    try {
+      render(v, transfer_function_for(view, v, "gray"), p);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(render_message(R"({"type":"view","mode":"das","das_rule":"bounded","filter":"cubic"})"),
+            "--filter cubic: not with --das-rule bounded (its bounds are the trilinear field's)");
+  EXPECT_EQ(render_message(R"({"type":"view","mode":"das","preintegrate":true,"gradient_opacity":[[0,0],[10,1]]})"),
+            "--preintegrate: not with gradient-magnitude opacity");
+  // The same options one at a time render.
+  EXPECT_EQ(render_message(R"({"type":"view","mode":"das","das_rule":"bounded","preintegrate":true})"), "");
+  EXPECT_EQ(render_message(R"({"type":"view","mode":"fixed","filter":"cubic","preintegrate":true})"), "");
+}

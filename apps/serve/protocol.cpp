@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dasray/das_rule.h"
 #include "dasray/distance_function.h"
 #include "dasray/error.h"
 #include "dasray/names.h"
@@ -116,6 +117,12 @@ ViewRequest parse_view(const json& j, const ViewRequest& defaults) {
   v.step = number(j, "step", v.step, kMinStep, kMaxStep);
   v.distance = text(j, "distance", v.distance);
   parse_distance_function(v.distance);
+  v.preintegrate = boolean(j, "preintegrate", v.preintegrate);
+  v.das_rule = text(j, "das_rule", v.das_rule);
+  parse_das_rule(v.das_rule, "'das_rule'");
+  v.das_tolerance = static_cast<float>(number(j, "das_tolerance", v.das_tolerance, kMinDasTolerance, kMaxDasTolerance));
+  v.filter = j.contains("filter") && j["filter"].is_null() ? std::string() : text(j, "filter", v.filter);
+  if (!v.filter.empty()) parse_filter(v.filter, "'filter'");
   if (j.contains("crop") && !j["crop"].is_null()) {
     const std::vector<double> c = numbers(j, "crop", 6);
     v.crop = CropBox{c[0], c[1], c[2], c[3], c[4], c[5]};
@@ -180,6 +187,9 @@ RenderParams render_params_for(const ViewRequest& view) {
   p.das.d2 = view.d2;
   p.step_voxels = view.step;
   p.distance.fn = parse_distance_function(view.distance);
+  p.preintegrate = view.preintegrate;
+  p.das.rule = parse_das_rule(view.das_rule);
+  p.das.tolerance = view.das_tolerance;
   if (view.isovalue) p.isovalue = *view.isovalue;
   p.crop = view.crop;
   p.clip = view.clip;
@@ -187,6 +197,7 @@ RenderParams render_params_for(const ViewRequest& view) {
     p.shading = clinical->shading;
     p.filter = clinical->interpolation;
   }
+  if (!view.filter.empty()) p.filter = parse_filter(view.filter);
   return p;
 }
 
@@ -247,6 +258,9 @@ nlohmann::json protocol_info(const ViewRequest& d) {
             {"d2", d.d2},
             {"step", d.step},
             {"distance", d.distance},
+            {"preintegrate", d.preintegrate},
+            {"das_rule", d.das_rule},
+            {"das_tolerance", d.das_tolerance},
             {"width", d.width},
             {"height", d.height}}},
           {"limits",
@@ -259,9 +273,13 @@ nlohmann::json protocol_info(const ViewRequest& d) {
             {"step_min", kMinStep},
             {"step_max", kMaxStep},
             {"zoom_min", kMinZoom},
-            {"zoom_max", kMaxZoom}}},
+            {"zoom_max", kMaxZoom},
+            {"das_tolerance_min", kMinDasTolerance},
+            {"das_tolerance_max", kMaxDasTolerance}}},
           {"modes", render_mode_names()},
           {"distances", distance_function_names()},
+          {"das_rules", {"paper", "bounded"}},
+          {"filters", filter_names()},
           {"views", views},
           {"max_side", kMaxSide}};
 }

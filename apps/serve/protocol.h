@@ -10,7 +10,12 @@
 //    "window":W, "level":L, "tf":[[value, r, g, b, opacity], ...],
 //    "gradient_opacity":[[magnitude per mm, opacity], ...]|null (null: the preset's; [] none),
 //    "iso":T|null, "d1":..., "d2":..., "step":...,
-//    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null}
+//    "distance":"none"|"step"|"f1".."f4" (kDistanceFunctionNames), "crop":[x0,x1,y0,y1,z0,z1]|null, "clip":[nx,ny,nz,d]|null,
+//    "preintegrate":bool (fixed and das: --preintegrate), "das_rule":"paper"|"bounded" (--das-rule),
+//    "das_tolerance":t in [1e-6, 1] (--das-tolerance, the bounded rule's), "filter":"trilinear"|"nearest"|"cubic"|null
+//    (--filter; null: the clinical preset's interpolation, else trilinear)}
+//   Combinations the library refuses (cubic with the bounded rule, pre-integration with a gradient
+//   opacity curve, ...) are refused by render() and come back as its one-line error.
 //   {"type":"open", "path":"relative/to/root", "labels":bool}: labels true opens the file as the
 //    current scan's label map (as --labels does) instead of a new scan
 //   {"type":"pick", ...the view fields..., "x":px, "y":py}: the world point pixel (x, y) of that
@@ -48,6 +53,7 @@ inline constexpr std::size_t kMaxTfPoints = 256;
 inline constexpr double kMinDasStep = 0.01, kMaxDasStep = 64;
 inline constexpr double kMinStep = 0.05, kMaxStep = 8;
 inline constexpr double kMinZoom = 0.05, kMaxZoom = 50;
+inline constexpr double kMinDasTolerance = 1e-6, kMaxDasTolerance = 1;  // the CLI's --das-tolerance range
 
 struct ViewRequest {
   std::int64_t seq = 0;
@@ -62,6 +68,10 @@ struct ViewRequest {
   float d1 = DasParams{}.d1, d2 = DasParams{}.d2;  // the library's defaults (render.h)
   double step = RenderParams{}.step_voxels;        // fixed and mip modes
   std::string distance = "none";                   // a name of kDistanceFunctionNames
+  bool preintegrate = false;                       // fixed and das (render.h)
+  std::string das_rule = "paper";                  // das_rule.h's names
+  float das_tolerance = DasParams{}.tolerance;     // the bounded rule's
+  std::string filter;  // a name of kFilterNames; empty: the clinical preset's, else trilinear
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;
   std::optional<Vec3> orbit_centre;  // camera "centre": null, the volume's centre
@@ -99,8 +109,8 @@ struct ClientMessage {
 ClientMessage parse_client_message(const std::string& text, const ViewRequest& defaults = {});
 
 // What the page asks the server for instead of copying constants (/api/info): the defaults of
-// a view ("defaults": mode, d1, d2, step, distance, width, height), the limits the protocol
-// checks ("limits"), the names of modes and distance functions, and the standard views.
+// a view ("defaults": mode, d1, d2, step, distance, preintegrate, das_rule, das_tolerance, width, height), the limits the protocol
+// checks ("limits"), the names of modes, distance functions, DAS rules and filters, and the standard views.
 nlohmann::json protocol_info(const ViewRequest& defaults);
 
 // The render parameters and transfer function a view asks for, on `volume` (presets such as
