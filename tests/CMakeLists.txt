@@ -39,7 +39,7 @@ endforeach()
 # printed) when chromium or the npm packages (npm ci in tests/e2e) are missing.
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND DASRAY_BUILD_SERVE)
-  foreach(e2e viewer server_robustness server_defaults mpr clinical3d)
+  foreach(e2e viewer server_robustness server_defaults mpr clinical3d sampling)
     add_test(NAME e2e_${e2e}
       COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${e2e}.test.mjs
         --dasray $<TARGET_FILE:dasray_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-output)

@@ -494,6 +494,10 @@ function syncControls() {
   $('d1').value = state.d1;
   $('d2').value = state.d2;
   $('distance').value = state.distance;
+  $('preintegrate').checked = state.preintegrate;
+  $('das-rule').value = state.dasRule;
+  $('das-tolerance').value = state.tolerance;
+  $('filter').value = state.filter ?? '';
   $('crop').value = state.crop ? state.crop.join(',') : '';
   $('clip').value = state.clip ? state.clip.map((x) => Number(x.toFixed(3))).join(',') : '';
   $('edit-crop').checked = state.editCrop;
@@ -562,6 +566,10 @@ function bindControls() {
   $('d1').addEventListener('change', onControl(() => { state.d1 = Number($('d1').value); }));
   $('d2').addEventListener('change', onControl(() => { state.d2 = Number($('d2').value); }));
   $('distance').addEventListener('change', onControl(() => { state.distance = $('distance').value; }));
+  $('preintegrate').addEventListener('change', onControl(() => { state.preintegrate = $('preintegrate').checked; }));
+  $('das-rule').addEventListener('change', onControl(() => { state.dasRule = $('das-rule').value; }));
+  $('das-tolerance').addEventListener('change', onControl(() => { state.tolerance = Number($('das-tolerance').value); }));
+  $('filter').addEventListener('change', onControl(() => { state.filter = $('filter').value || null; }));
   $('crop').addEventListener('change', onControl(() => { state.crop = parseList($('crop').value, 6); }));
   $('clip').addEventListener('change', onControl(() => { state.clip = parseList($('clip').value, 4); }));
   $('save').addEventListener('click', savePng);
@@ -715,6 +723,7 @@ async function loadInfo() {
     setServerInfo(info);
     setTfPointLimit(info.limits.max_tf_points);
     for (const id of ['d1', 'd2']) Object.assign($(id), { min: info.limits.d_min, max: info.limits.d_max });
+    Object.assign($('das-tolerance'), { min: info.limits.das_tolerance_min, max: info.limits.das_tolerance_max });
     state = stateFromHash();
     drawOrientation($('orientation'), state.az, state.el);
     applyLayout();
@@ -724,6 +733,8 @@ async function loadInfo() {
   fillPresets($('preset'), info.presets.concat([{ name: 'window' }, { name: 'custom' }]), state.preset);
   fillSelect($('mode'), info.modes, state.mode);
   fillSelect($('distance'), info.distances, state.distance);
+  fillSelect($('das-rule'), info.das_rules, state.dasRule);
+  fillSelect($('filter'), [{ label: "preset's", value: '' }, ...info.filters], state.filter ?? '');
   $('scan').parentElement.hidden = !info.file_picker;
   $('labels-file-row').hidden = !info.file_picker || !info.scan;
   if (info.file_picker) {

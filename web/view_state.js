@@ -2,6 +2,7 @@
 // #az=..&el=..&zoom=..&pan=x,y&mode=das&preset=ct-bone&wl=W,L&iso=T&d1=..&d2=..&dist=none
 //  &crop=x0,x1,y0,y1,z0,z1&clip=nx,ny,nz,d&tf=v,r,g,b,a;v,r,g,b,a...
 //  &oc=x,y,z (orbit about this world point)&go=m,o;m,o... (gradient opacity; go=none: off)
+//  &pi=1 (pre-integration)&rule=paper|bounded&tol=t (the bounded rule's tolerance)&filter=trilinear|nearest|cubic
 // and the slice panes': &layout=2x2|3d|axial|coronal|sagittal&cross=x,y,z (LPS mm)&sw=W,L
 //  &slab=mm&slabmode=mip|minip|mean&tool=cross|distance|roi&planes=1
 //  &meas=PLANE:x,y,z,x,y,z&roi=PLANE:x,y,z,radius&lbl=0&lfill=A&lstyle=K:rrggbb:opacity:visible;...
@@ -19,7 +20,8 @@ export function setServerInfo(info) {
 export function defaultState() {
   const d = serverDefaults;
   return { az: 0, el: 0, zoom: 1, pan: [0, 0], mode: d.mode, preset: '', window: null, level: null,
-    iso: null, d1: d.d1, d2: d.d2, distance: d.distance, crop: null, clip: null, tf: null,
+    iso: null, d1: d.d1, d2: d.d2, distance: d.distance,
+    preintegrate: d.preintegrate, dasRule: d.das_rule, tolerance: d.das_tolerance, filter: null, crop: null, clip: null, tf: null,
     layout: '2x2', cross: null, sw: null, slab: 0, slabMode: 'mip', tool: 'cross', planes: false,
     meas: null, roi: null, labels: { show: true, fill: 0.4, styles: {} },
     oc: null, go: null, editCrop: false, editClip: false };
@@ -113,6 +115,10 @@ export function parseHash(hash) {
   if (q.has('mode')) s.mode = q.get('mode');
   if (q.has('preset')) s.preset = q.get('preset');
   if (q.has('dist')) s.distance = q.get('dist');
+  if (q.has('pi')) s.preintegrate = q.get('pi') === '1';
+  if (q.has('rule')) s.dasRule = q.get('rule');
+  num('tol', 'tolerance');
+  if (q.has('filter')) s.filter = q.get('filter');
   if (q.has('wl')) { const wl = numbers(q.get('wl'), 2); if (wl) [s.window, s.level] = wl; }
   if (q.has('crop')) s.crop = numbers(q.get('crop'), 6);
   if (q.has('clip')) s.clip = numbers(q.get('clip'), 4);
@@ -145,6 +151,10 @@ export function toHash(s) {
   if (s.d1 !== d.d1) q.set('d1', s.d1);
   if (s.d2 !== d.d2) q.set('d2', s.d2);
   if (s.distance !== d.distance) q.set('dist', s.distance);
+  if (s.preintegrate !== d.preintegrate) q.set('pi', s.preintegrate ? '1' : '0');
+  if (s.dasRule !== d.das_rule) q.set('rule', s.dasRule);
+  if (s.tolerance !== d.das_tolerance) q.set('tol', s.tolerance);
+  if (s.filter) q.set('filter', s.filter);
   if (s.crop) q.set('crop', s.crop.join(','));
   if (s.clip) q.set('clip', s.clip.join(','));
   if (s.tf) q.set('tf', s.tf.map((p) => p.map((x) => r(x, 4)).join(',')).join(';'));
@@ -159,6 +169,7 @@ export function viewMessage(s, seq, moving, width, height) {
   return { type: 'view', seq, moving, width, height,
     camera: { azimuth: s.az, elevation: s.el, zoom: s.zoom, pan: s.pan, centre: s.oc },
     mode: s.mode, preset: s.preset || null, window: s.window, level: s.level, iso: s.iso,
-    d1: s.d1, d2: s.d2, distance: s.distance, crop: s.crop, clip: s.clip, tf: s.tf, gradient_opacity: s.go,
+    d1: s.d1, d2: s.d2, distance: s.distance,
+    preintegrate: s.preintegrate, das_rule: s.dasRule, das_tolerance: s.tolerance, filter: s.filter, crop: s.crop, clip: s.clip, tf: s.tf, gradient_opacity: s.go,
     labels: labelsMessage(s) };
 }

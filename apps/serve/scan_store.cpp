@@ -104,6 +104,19 @@ nlohmann::json labels_info(const ScanLabels* labels) {
   return {{"name", labels->name}, {"labels", list}};
 }
 
+// How many times each part of the prepared volume has been built (0 or 1): the bounded rule's
+// bounds and the cubic coefficients are built by the first frame that needs them, then kept.
+nlohmann::json parts_built(const LoadedScan& s) {
+  if (!s.prepared) return nullptr;
+  const PreparedVolume& p = *s.prepared;
+  return {{"compact_gradients", p.times_built(PreparedPart::compact_gradients)},
+          {"exact_gradients", p.times_built(PreparedPart::exact_gradients)},
+          {"macrocells", p.times_built(PreparedPart::macrocells)},
+          {"das_bounds", p.times_built(PreparedPart::das_bounds)},
+          {"bspline_coefficients", p.times_built(PreparedPart::bspline_coefficients)},
+          {"bspline_macrocells", p.times_built(PreparedPart::bspline_macrocells)}};
+}
+
 }  // namespace
 
 nlohmann::json scan_info(const LoadedScan& s) {
@@ -124,7 +137,8 @@ nlohmann::json scan_info(const LoadedScan& s) {
           {"histogram", {{"lo", s.histogram_lo}, {"hi", s.histogram_hi}, {"counts", s.histogram}}},
           {"slice_window", {{"window", s.slice_window.width}, {"level", s.slice_window.center}}},
           {"units", s.hounsfield ? "HU" : ""},
-          {"labels", labels_info(s.labels.get())}};
+          {"labels", labels_info(s.labels.get())},
+          {"parts_built", parts_built(s)}};
 }
 
 }  // namespace dasray::serve

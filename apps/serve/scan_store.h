@@ -75,7 +75,8 @@ std::shared_ptr<const ScanLabels> carry_labels(const ScanLabels& labels, const V
 std::shared_ptr<const LoadedScan> prepare_scan(Volume volume, std::string name, int id, double load_ms,
                                                const ScanExtras& extras = {});
 // {"id", "name", "dims", "spacing", "origin", "direction", "value_min", "value_max",
-//  "orientation", "default_preset", "histogram", "slice_window", "units", "labels"}.
+//  "orientation", "default_preset", "histogram", "slice_window", "units", "labels", "parts_built"
+//  (how many times each part of the prepared volume was built: 0 or 1)}.
 nlohmann::json scan_info(const LoadedScan& scan);
 
 class ScanStore {
