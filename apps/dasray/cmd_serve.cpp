@@ -82,6 +82,11 @@ void add_serve_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(serve::kMinDasStep, serve::kMaxDasStep));
   cmd->add_option("--distance", o->view.distance, "The page's starting depth weighting")
       ->check(CLI::IsMember(distance_function_names()));
+  cmd->add_flag("--preintegrate", o->view.preintegrate, "The page starts with pre-integrated classification on");
+  cmd->add_option("--das-rule", o->view.das_rule, "The page's starting DAS step rule: paper or bounded")
+      ->check(CLI::IsMember({"paper", "bounded"}));
+  cmd->add_option("--das-tolerance", o->view.das_tolerance, "The page's starting tolerance of the bounded DAS rule")
+      ->check(CLI::Range(serve::kMinDasTolerance, serve::kMaxDasTolerance));
   cmd->add_option("--labels", o->labels,
                   "Label map (integer NIfTI/NRRD/MHD) shown over the slices and as surfaces in 3D (fixed mode)")
       ->check(CLI::ExistingFile);

@@ -120,7 +120,7 @@ ViewRequest parse_view(const json& j, const ViewRequest& defaults) {
   v.preintegrate = boolean(j, "preintegrate", v.preintegrate);
   v.das_rule = text(j, "das_rule", v.das_rule);
   parse_das_rule(v.das_rule, "'das_rule'");
-  v.das_tolerance = static_cast<float>(number(j, "das_tolerance", v.das_tolerance, kMinDasTolerance, kMaxDasTolerance));
+  v.das_tolerance = number(j, "das_tolerance", v.das_tolerance, kMinDasTolerance, kMaxDasTolerance);
   v.filter = j.contains("filter") && j["filter"].is_null() ? std::string() : text(j, "filter", v.filter);
   if (!v.filter.empty()) parse_filter(v.filter, "'filter'");
   if (j.contains("crop") && !j["crop"].is_null()) {
@@ -189,7 +189,7 @@ RenderParams render_params_for(const ViewRequest& view) {
   p.distance.fn = parse_distance_function(view.distance);
   p.preintegrate = view.preintegrate;
   p.das.rule = parse_das_rule(view.das_rule);
-  p.das.tolerance = view.das_tolerance;
+  p.das.tolerance = static_cast<float>(view.das_tolerance);
   if (view.isovalue) p.isovalue = *view.isovalue;
   p.crop = view.crop;
   p.clip = view.clip;

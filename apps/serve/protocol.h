@@ -70,7 +70,9 @@ struct ViewRequest {
   std::string distance = "none";                   // a name of kDistanceFunctionNames
   bool preintegrate = false;                       // fixed and das (render.h)
   std::string das_rule = "paper";                  // das_rule.h's names
-  float das_tolerance = DasParams{}.tolerance;     // the bounded rule's
+  // The bounded rule's: DasParams' default as typed (a double, so /api/info sends 0.001, not the
+  // float's 0.0010000000475; serve_protocol_test checks it casts to the library's).
+  double das_tolerance = 0.001;
   std::string filter;  // a name of kFilterNames; empty: the clinical preset's, else trilinear
   std::optional<CropBox> crop;
   std::optional<ClipPlane> clip;

@@ -1,5 +1,6 @@
 // The page asks, it does not copy: a server started with non-default view defaults
-// (`dasray serve --mode mip --d1 0.5 --distance step`) opens the page in that mode with those
+// (`dasray serve --mode mip --d1 0.5 --distance step --das-rule bounded --das-tolerance 0.01
+// --preintegrate`) opens the page in that mode with those
 // steps, shows them in its controls, leaves them out of the URL (they are the defaults), and
 // turns the view buttons the server lists; /api/info carries the library's names and limits.
 import { args, check, failed, finish, launchChromium, need, needChromium, startServer } from './lib.mjs';
@@ -10,7 +11,8 @@ const playwright = await need('playwright-core');
 const chromium = playwright.chromium ?? playwright.default.chromium;
 
 const server = await startServer(opt.dasray,
-  ['--phantom', 'shepp-logan', '--phantom-size', '64', '--mode', 'mip', '--d1', '0.5', '--distance', 'step']);
+  ['--phantom', 'shepp-logan', '--phantom-size', '64', '--mode', 'mip', '--d1', '0.5', '--distance', 'step',
+    '--das-rule', 'bounded', '--das-tolerance', '0.01', '--preintegrate']);
 const browser = await launchChromium(chromium, opt.chromium);
 let code = 1;
 try {
@@ -26,11 +28,16 @@ try {
   await page.waitForFunction(() => window.dasray.painted.seq > 0 && !window.dasray.painted.moving, null,
     { timeout: 60000 });
   const shown = await page.evaluate(() => ({ state: window.dasray.state, mode: document.getElementById('mode').value,
-    d1: document.getElementById('d1').value, dist: document.getElementById('distance').value, hash: location.hash }));
+    d1: document.getElementById('d1').value, dist: document.getElementById('distance').value, hash: location.hash,
+    rule: document.getElementById('das-rule').value, tol: document.getElementById('das-tolerance').value,
+    pi: document.getElementById('preintegrate').checked }));
   check(shown.state.mode === 'mip' && shown.mode === 'mip', `the page starts in the server's mode (${shown.mode})`);
   check(shown.state.d1 === 0.5 && Number(shown.d1) === 0.5 && shown.dist === 'step',
     `the page shows the server's D1 and distance (${shown.d1}, ${shown.dist})`);
-  check(!shown.hash.includes('d1=') && !shown.hash.includes('dist='),
+  check(shown.state.dasRule === 'bounded' && shown.rule === 'bounded' && Number(shown.tol) === 0.01 && shown.pi,
+    `the page shows the server's DAS rule, tolerance and pre-integration (${shown.rule}, ${shown.tol}, ${shown.pi})`);
+  check(!shown.hash.includes('d1=') && !shown.hash.includes('dist=') && !shown.hash.includes('rule=') &&
+    !shown.hash.includes('tol=') && !shown.hash.includes('pi='),
     `the URL leaves the server's defaults out (${shown.hash})`);
 
   await page.click('#views button[data-view="left"]');
