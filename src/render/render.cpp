@@ -454,9 +454,10 @@ RenderParams shift_crop(const RenderParams& p) {
   return q;
 }
 
-CellSkipper make_skipper(const MacrocellGrid& grid, const std::vector<std::uint8_t>& levels, const Volume& volume) {
+// `cell_bytes`: cell_levels' bytes, or the occupancy's own where no march reads the radii.
+CellSkipper make_skipper(const MacrocellGrid& grid, const std::uint8_t* cell_bytes, const Volume& volume) {
   const Dims d = volume.dims();
-  return {levels.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(),
+  return {cell_bytes, grid.cells_x(), grid.cells_y(), grid.cells_z(),
           float(d.x - 1), float(d.y - 1), float(d.z - 1)};
 }
 
@@ -520,8 +521,11 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
       skip_rule_for(params.mode, ctx.isovalue, &rule)) {
     const MacrocellGrid& cells = cubic ? prep.bspline_macrocells() : prep.macrocells();
     occupancy = CellOccupancy(cells, table, rule);
-    levels = cell_levels(cells, occupancy);
-    ctx.skipper = make_skipper(cells, levels, *source);
+    // Only the lattice modes read the empty radii (visit_interval); the DAS rules walk the 8^3
+    // cells alone (visit_cell reads bit 0, which the occupancy's own 0/1 bytes already are).
+    const bool reads_radii = params.mode == RenderMode::fixed || params.mode == RenderMode::iso;
+    if (reads_radii) levels = cell_levels(cells, occupancy);
+    ctx.skipper = make_skipper(cells, reads_radii ? levels.data() : occupancy.data(), *source);
   }
   std::optional<LabelMarch> label_march;
   if (params.labels) {
