@@ -11,16 +11,10 @@
 // Needs `npm ci` in tests/e2e and the built CLI.
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { endSession, startSession } from '../bench/serve_session.mjs';
+import { arg, screenshotOptions } from './screenshot_options.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const argv = process.argv.slice(2);
-const arg = (name, fallback) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : fallback; };
-const scan = arg('--scan', path.join(here, '..', '..', 'shared', 'data', 'ct_head_invesalius_0051', 'ct0051.nhdr'));
-const dasray = arg('--dasray', path.join(here, '..', 'build', 'release', 'dasray'));
-const out = arg('--out', path.join(here, '..', 'build', 'viewer-screenshots'));
-const [w, h] = arg('--size', '1600x1000').split('x').map(Number);
+const { scan, dasray, out, width: w, height: h } = screenshotOptions();
 const dpr = Number(arg('--dpr', 1));
 const labels = arg('--labels', null), colors = arg('--label-colors', null);
 mkdirSync(out, { recursive: true });

@@ -12,21 +12,15 @@
 //  - the layout at 1280x800 and 1920x1080, devicePixelRatio 1 and 2, and the 1-up layouts
 //    (screenshots under --out as mpr-*.png).
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { args, check, failed, finish, launchChromium, need, needChromium, startServer } from './lib.mjs';
-import { BOXES, writePhantom, worldOfVoxel } from './phantom_files.mjs';
+import { args, check, failed, finish } from './lib.mjs';
+import { startPhantomSession } from './phantom_session.mjs';
+import { BOXES, worldOfVoxel } from './phantom_files.mjs';
 import { differingPixels } from './page_pixels.mjs';
 
 const opt = args();
-needChromium(opt.chromium);
-const playwright = await need('playwright-core');
-const chromium = playwright.chromium ?? playwright.default.chromium;
-const dir = path.join(opt.out, 'mpr-data');
-mkdirSync(dir, { recursive: true });
-const files = writePhantom(dir);
-const server = await startServer(opt.dasray, [files.scan, '--labels', files.labels]);
-const browser = await launchChromium(chromium, opt.chromium);
+const { dir, files, server, browser } = await startPhantomSession(opt, 'mpr', (files) => [files.scan, '--labels', files.labels]);
 const PLANES = ['axial', 'coronal', 'sagittal'];
 let code = 1;
 

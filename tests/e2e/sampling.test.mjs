@@ -10,21 +10,13 @@
 //    second frame's server times are printed.
 // Screenshots under --out as sampling-*.png.
 import { execFileSync } from 'node:child_process';
-import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { args, check, failed, finish, launchChromium, need, needChromium, startServer } from './lib.mjs';
-import { writePhantom } from './phantom_files.mjs';
+import { args, check, failed, finish } from './lib.mjs';
+import { startPhantomSession } from './phantom_session.mjs';
 import { differingPixels } from './page_pixels.mjs';
 
 const opt = args();
-needChromium(opt.chromium);
-const playwright = await need('playwright-core');
-const chromium = playwright.chromium ?? playwright.default.chromium;
-const dir = path.join(opt.out, 'sampling-data');
-mkdirSync(dir, { recursive: true });
-const files = writePhantom(dir);
-const server = await startServer(opt.dasray, [files.scan]);
-const browser = await launchChromium(chromium, opt.chromium);
+const { dir, files, server, browser } = await startPhantomSession(opt, 'sampling', (files) => [files.scan]);
 let code = 1;
 
 // The header of the next still 3D frame after `after` (seq), once it is painted.
