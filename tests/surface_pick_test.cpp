@@ -1,4 +1,5 @@
-// pick_surface: the world point a pixel of a view shows, against analytic surfaces.
+// pick_surface: the world point a pixel of a view shows, against analytic surfaces and depths;
+// probe_pixel_ray: one pixel's ray marched as render() draws it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,6 +7,9 @@
 #include "dasray/camera.h"
 #include "dasray/error.h"
 #include "dasray/phantom.h"
+#include "dasray/pixel_ray.h"
+#include "dasray/prepared_volume.h"
+#include "dasray/render.h"
 #include "dasray/surface_pick.h"
 #include "dasray/transfer_function.h"
 
@@ -27,6 +31,7 @@ RenderParams view(bool ortho) {
   p.width = 96;
   p.height = 64;
   p.camera.orthographic = ortho;
+  p.mode = RenderMode::iso;
   p.isovalue = 200;
   return p;
 }
@@ -43,6 +48,7 @@ TEST(SurfacePick, FindsTheIsoplaneAtEveryPixel) {
       const SurfacePick pick = pick_surface(v, tf, p, px, py);
       ASSERT_TRUE(pick.hit) << px << "," << py;
       EXPECT_DOUBLE_EQ(pick.isovalue, 200);
+      EXPECT_EQ(pick.rule, PickRule::first_hit);
       EXPECT_NEAR(pick.point_mm.y, -30 + 20 * 1.0, 1e-3) << "ortho " << ortho;
       // On the pixel's own ray.
       const Ray ray = cam.ray(px, py);
@@ -74,4 +80,136 @@ TEST(SurfacePick, MissesAndRefusesPixelsOutsideTheImage) {
   EXPECT_FALSE(pick_surface(v, make_window(300, 600), p, 48, 32).hit);
   EXPECT_THROW(pick_surface(v, make_window(300, 600), p, 96, 0), Error);
   EXPECT_THROW(pick_surface(v, make_window(300, 600), p, 0, -1), Error);
+}
+
+namespace {
+
+// A translucent box shell around an opaque core, 0.5 mm voxels: value 100 in voxels 8..55 on
+// every axis, 1000 in 24..39, 0 elsewhere (int16, so render() takes the packet core). Along
+// +y the shell's face (the trilinear value 50) is at index 7.5, the core's plateau starts at 24.
+constexpr double kSpacing = 0.5, kOrigin = -16;
+Volume shell_and_core(bool core = true, bool hollow = false) {
+  Volume v({64, 64, 64}, ScalarType::int16, {kSpacing, kSpacing, kSpacing}, {kOrigin, kOrigin, kOrigin});
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        auto in = [&](int lo, int hi) { return i >= lo && i <= hi && j >= lo && j <= hi && k >= lo && k <= hi; };
+        const double value = core && in(24, 39) ? 1000 : hollow && in(12, 51) ? 0 : in(8, 55) ? 100 : 0;
+        v.set_value(i, j, k, value);
+      }
+  v.update_range();
+  return v;
+}
+double world_y(double index) { return kOrigin + index * kSpacing; }
+
+// Opacity per voxel (0.5 mm) `shell` from value 50 on, fully opaque from 500 (the core): the
+// shell's transmittance after L mm is (1 - shell)^(L / 0.5).
+TransferFunction shell_tf(double shell) {
+  const Rgba clear{1, 1, 1, 0}, skin{1, 0.8f, 0.7f, float(shell)}, bone{1, 1, 1, 1};
+  return TransferFunction({{0, clear}, {49.9, clear}, {50.1, skin}, {499, skin}, {501, bone}, {1000, bone}});
+}
+
+RenderParams front_view(RenderMode mode) {
+  RenderParams p;
+  p.width = 64, p.height = 48;
+  p.camera.orthographic = true;  // looks along +y (anterior view)
+  p.mode = mode;
+  return p;
+}
+
+}  // namespace
+
+// The soft-tissue case: the user sees the translucent shell, not the core behind it. With an
+// opacity per 0.5 mm voxel of 1 - 2^(-1/4), the shell's accumulated opacity reaches 0.5 exactly
+// 2 mm past its face, in the composite modes; the first-hit modes find the face itself.
+TEST(SurfacePick, TranslucentShellPicksWhereOpacityReachesAHalf) {
+  const Volume v = shell_and_core();
+  const TransferFunction tf = shell_tf(1 - std::pow(2.0, -0.25));
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das}) {
+    for (bool jitter : {true, false}) {
+      RenderParams p = front_view(mode);
+      p.jitter = jitter;
+      const SurfacePick pick = pick_surface(v, tf, p, 32, 24);
+      ASSERT_TRUE(pick.hit);
+      EXPECT_EQ(pick.rule, PickRule::half_opacity);
+      // Within a sample step (0.25 mm) of the analytic depth; the core starts 8 mm deeper.
+      EXPECT_NEAR(pick.point_mm.y, world_y(7.5) + 2.0, 0.26) << "mode " << int(mode) << " jitter " << jitter;
+      EXPECT_NEAR(pick.point_mm.x, 0, 1.2);  // the pixel's own ray, a pixel from the centre
+      EXPECT_NEAR(pick.point_mm.z, 0, 1.2);
+    }
+  }
+  RenderParams iso = front_view(RenderMode::iso);
+  const SurfacePick face = pick_surface(v, tf, iso, 32, 24);  // T = the TF's first opaque value
+  ASSERT_TRUE(face.hit);
+  EXPECT_NEAR(face.point_mm.y, world_y(7.5), 0.01);
+  iso.isovalue = 550;  // a bone threshold finds the core, which the composite picture hides
+  const SurfacePick bone = pick_surface(v, tf, iso, 32, 24);
+  ASSERT_TRUE(bone.hit);
+  EXPECT_NEAR(bone.point_mm.y, world_y(23 + 450.0 / 900), 0.01);
+}
+
+// A faint hollow shell (opacity 0.02 per voxel: its two 2 mm walls gather ~0.15 in all) never
+// reaches 0.5: the pick is where the ray gains the most, the front wall's face.
+TEST(SurfacePick, FaintShellPicksTheLargestContribution) {
+  const Volume v = shell_and_core(false, true);
+  const TransferFunction tf = shell_tf(0.02);
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das}) {
+    const SurfacePick pick = pick_surface(v, tf, front_view(mode), 32, 24);
+    ASSERT_TRUE(pick.hit);
+    EXPECT_EQ(pick.rule, PickRule::max_contribution);
+    EXPECT_GT(pick.point_mm.y, world_y(7.5) - 0.05);
+    EXPECT_LT(pick.point_mm.y, world_y(7.5) + 0.4);
+  }
+  // Nothing opaque on the ray (outside the shell in x): a blank pixel is no hit.
+  RenderParams p = front_view(RenderMode::fixed);
+  p.crop = CropBox{0, 5, 0, 63, 0, 63};
+  EXPECT_FALSE(pick_surface(v, tf, p, 32, 24).hit);
+}
+
+// MIP: the first point where the ray reaches its largest value, the core's plateau (index 24),
+// to within a sample step.
+TEST(SurfacePick, MipPicksTheMaximum) {
+  const Volume v = shell_and_core();
+  const SurfacePick pick = pick_surface(v, shell_tf(0.1), front_view(RenderMode::mip), 32, 24);
+  ASSERT_TRUE(pick.hit);
+  EXPECT_EQ(pick.rule, PickRule::extreme_value);
+  EXPECT_GT(pick.point_mm.y, world_y(24) - 1e-3);
+  EXPECT_LT(pick.point_mm.y, world_y(24) + 0.26);
+}
+
+// The probe's whole march is the picture's pixel, bit for bit (render() draws these on the
+// packet core where it has one), and its depth the iso depth map's.
+TEST(PixelRay, TheWholeMarchIsThePicturesPixel) {
+  const Volume v = shell_and_core();
+  const PreparedVolume prepared = PreparedVolume::borrow(v);
+  const TransferFunction tf = shell_tf(0.1);
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das, RenderMode::mip, RenderMode::iso, RenderMode::das_iso}) {
+    for (bool ortho : {false, true}) {
+      RenderParams p = front_view(mode);
+      p.camera.orthographic = ortho;
+      p.camera.azimuth_deg = 30, p.camera.elevation_deg = 20;
+      p.clip = ClipPlane{{0.3, 0, 1}, 2};
+      const RenderResult picture = render(prepared, tf, p);
+      for (auto [px, py] : {std::pair{32, 24}, std::pair{20, 30}, std::pair{45, 10}, std::pair{0, 0}}) {
+        probe_pixel_ray(prepared, tf, p, px, py, [&](const PixelRay& ray, const PixelRayMarch& march) {
+          const std::size_t i = std::size_t(py) * p.width + px;
+          const PixelRaySample s = march(INFINITY);
+          const float* rgba = &picture.image.pixels[i * 4];
+          EXPECT_EQ(s.color.r, rgba[0]) << int(mode) << " " << px << "," << py;
+          EXPECT_EQ(s.color.a, rgba[3]) << int(mode) << " " << px << "," << py;
+          if (mode == RenderMode::iso || mode == RenderMode::das_iso) {
+            EXPECT_EQ(s.depth_mm, picture.depth_mm[i]);
+          }
+          if (!ray.met) {
+            EXPECT_EQ(rgba[3], 0.0f);
+          }
+          // Cut at the entry, nothing is drawn; cut at the exit, all of it.
+          if (ray.met) {
+            EXPECT_EQ(march(ray.t_enter).color.a, 0.0f);
+            EXPECT_EQ(march(ray.t_exit).color.a, s.color.a);
+          }
+        });
+      }
+    }
+  }
 }

@@ -34,6 +34,15 @@ nlohmann::json projection(const CameraParams& params, const Volume& volume, int 
           {"db", (b1 - b0) / (height - 1)}};
 }
 
+// The label surfaces the view shows (drawn in the fixed mode, the renderer's rule, render.h),
+// set on `p`; the scene returned keeps them alive.
+std::shared_ptr<const LabelScene> attach_labels(const LoadedScan& scan, const ViewRequest& view, RenderParams* p) {
+  if (!scan.labels || !view.labels.show || p->mode != RenderMode::fixed) return nullptr;
+  std::shared_ptr<const LabelScene> scene = scan.labels->scene_for(label_colors_for(scan.labels->colors, view.labels));
+  p->labels = scene.get();
+  return scene;
+}
+
 }  // namespace
 
 std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
@@ -44,12 +53,7 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   p.height = reduced_side(view.height, divisor);
   p.cancel = &cancel;
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
-  // The label surfaces are drawn in the fixed mode (the renderer's rule, render.h).
-  std::shared_ptr<const LabelScene> scene;
-  if (scan.labels && view.labels.show && p.mode == RenderMode::fixed) {
-    scene = scan.labels->scene_for(label_colors_for(scan.labels->colors, view.labels));
-    p.labels = scene.get();
-  }
+  const std::shared_ptr<const LabelScene> scene = attach_labels(scan, view, &p);
   const RenderResult r = render(*scan.prepared, tf, p);
   if (r.stats.cancelled) return std::nullopt;
   if (view.moving) scale.record(r.stats.times.total_ms);
@@ -77,11 +81,12 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
 }
 
 nlohmann::json pick_reply(const LoadedScan& scan, const ViewRequest& view, const PickRequest& pick) {
-  const RenderParams p = render_params_for(view, scan.volume);
+  RenderParams p = render_params_for(view, scan.volume);
   const TransferFunction tf = transfer_function_for(view, scan.volume, scan.default_preset);
+  const std::shared_ptr<const LabelScene> scene = attach_labels(scan, view, &p);  // what the picture shows
   const SurfacePick hit = pick_surface(*scan.prepared, tf, p, pick.x, pick.y);
   nlohmann::json j{{"type", "pick"}, {"seq", view.seq}, {"hit", hit.hit}, {"isovalue", hit.isovalue},
-                   {"scan_id", scan.id}};
+                   {"rule", pick_rule_name(hit.rule)}, {"scan_id", scan.id}};
   if (hit.hit) {
     j["point"] = vec(hit.point_mm);
     j["depth_mm"] = hit.depth_mm;

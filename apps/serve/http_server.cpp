@@ -127,7 +127,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
-  // A pick renders the view once in the iso mode: on the slice worker (its own slot), so a 3D
+  // A pick marches the clicked pixel's ray (surface_pick.h): on the slice worker (its own slot), so a 3D
   // render in flight is not cancelled by it.
   void queue_pick(const ViewRequest& view, const PickRequest& pick) {
     std::weak_ptr<WsSession> weak = weak_from_this();

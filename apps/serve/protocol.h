@@ -19,7 +19,9 @@
 //   {"type":"open", "path":"relative/to/root", "labels":bool}: labels true opens the file as the
 //    current scan's label map (as --labels does) instead of a new scan
 //   {"type":"pick", ...the view fields..., "x":px, "y":py}: the world point pixel (x, y) of that
-//    view shows (dasray/surface_pick.h) -> {"type":"pick", "seq", "hit", "point":[x,y,z], "depth_mm", "isovalue"}
+//    view shows, by its mode's rule (dasray/surface_pick.h: the first hit, the depth of opacity
+//    0.5, the MIP's maximum), on that pixel's ray alone -> {"type":"pick", "seq", "hit",
+//    "point":[x,y,z], "depth_mm", "isovalue", "rule"}
 //   {"type":"slice", ...} and {"type":"roi", ...}: the slice panes (slice_protocol.h)
 //   {"type":"orient", "code":"RAS"|null, "flips":["x", ...]}: set or correct the scan's
 //    voxel-to-patient axes (`--orientation` and `--flip`, dasray/orientation.h), for files without

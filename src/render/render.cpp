@@ -16,6 +16,7 @@
 #include "fields.h"
 #include "dasray/gradient_table.h"
 #include "dasray/macrocell_grid.h"
+#include "dasray/pixel_ray.h"
 #include "dasray/prepared_volume.h"
 #include "march.h"
 #include "brick_march.h"
@@ -229,6 +230,85 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
   return false;
 }
 
+// One pixel's ray on the scalar path, set up and marched as every render does it (camera,
+// index space, box, crop and clip, jitter; the mode's own loop), cut at `t_limit` mm from the
+// ray's origin (INFINITY: the whole ray). The pick probes it with cuts (pixel_ray.h).
+struct PixelMarch {
+  bool met = false;  // the ray meets what the box, crop and clip keep
+  Ray ray;           // the world ray
+  double t_enter = 0, t_exit = 0;  // the marched interval, mm along `ray` (after the cut)
+  PixelOut out;
+};
+
+template <class Field>
+PixelMarch march_pixel(const Field& field, const Volume& geometry, const RayFrame& frame, const RayClip& clip,
+                       const RayContext& ctx, const RenderParams& p, const GradientTable* gradients, int px, int py,
+                       float t_limit, RayCounters* counters) {
+  PixelMarch m;
+  const std::uint64_t setup = stage_ticks();
+  const Ray world_ray = frame.camera.ray(px, py);
+  m.ray = world_ray;
+  const IndexRay ray = to_index(world_ray, geometry, frame);
+  double t_enter, t_exit;
+  const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
+  const bool hit = intersect_box(index_ray, frame.box, &t_enter, &t_exit);
+  counters->sampling_ticks += stage_ticks() - setup;
+  if (!hit || !clip.narrow(ray, world_ray, &t_enter, &t_exit)) return m;
+  t_exit = std::min(t_exit, double(t_limit));
+  m.met = true, m.t_enter = t_enter, m.t_exit = t_exit;
+  if (t_exit <= t_enter) return m;  // cut before the entry: nothing marched
+  ++counters->rays;
+  float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
+  double whole_enter, whole_exit;
+  if (frame.whole_box && intersect_box(index_ray, *frame.whole_box, &whole_enter, &whole_exit) &&
+      t_enter > whole_enter + 1e-4)
+    offset = 0.0f;
+  const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
+  PixelOut& out = m.out;
+  if constexpr (requires { field.owned_interval(ray, &t_enter, &t_exit); }) {
+    out = march_brick(field, ctx, ray, view, float(t_enter), float(t_exit), offset, p.mode, counters);
+  } else switch (p.mode) {
+    case RenderMode::fixed:
+      out = ctx.labels ? march_fixed_labels(field, ctx, ray, view, float(t_enter), float(t_exit), offset, counters)
+            : ctx.preintegration
+                ? march_fixed_preintegrated(field, ctx, ray, view, float(t_enter), float(t_exit), offset, counters)
+            : ctx.gradient_opacity
+                ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, counters)
+                : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::mip:
+      out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::minip:
+      out = march_minip(field, ctx, ray, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::aip:
+      out = march_aip(field, ctx, ray, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::additive:
+      out = march_additive(field, ctx, ray, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::iso:
+      out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, counters);
+      break;
+    case RenderMode::das:
+    case RenderMode::das_iso: {
+      const bool first_hit = p.mode == RenderMode::das_iso;
+      if (ctx.das_bounds) {
+        out = march_das_bounded(field, ctx, ray, view, float(t_enter), float(t_exit), offset, first_hit, counters);
+        break;
+      }
+      out = p.das.step_gradient == Filter::nearest
+                ? march_das<Field, Filter::nearest>(field, *gradients, ctx, ray, view, float(t_enter),
+                                                    float(t_exit), offset, first_hit, counters)
+                : march_das<Field, Filter::trilinear>(field, *gradients, ctx, ray, view, float(t_enter),
+                                                      float(t_exit), offset, first_hit, counters);
+      break;
+    }
+  }
+  return m;
+}
+
 template <class Field>
 RenderResult cast_all(const Field& field, const Volume& geometry, const RayContext& ctx, const RenderParams& p,
                       const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
@@ -298,63 +378,9 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
     if (packets) return render_tile_packets(x0, y0, counters);
     for (int py = y0; py < std::min(y0 + kTile, p.height); ++py) {
       for (int px = x0; px < std::min(x0 + kTile, p.width); ++px) {
-        const std::uint64_t setup = stage_ticks();
-        const Ray world_ray = camera.ray(px, py);
-        const IndexRay ray = to_index(world_ray, geometry, frame);
-        double t_enter, t_exit;
-        const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
-        const bool hit = intersect_box(index_ray, box, &t_enter, &t_exit);
-        counters.sampling_ticks += stage_ticks() - setup;
-        if (!hit || !clip.narrow(ray, world_ray, &t_enter, &t_exit)) continue;
-        ++counters.rays;
-        float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
-        double whole_enter, whole_exit;
-        if (frame.whole_box && intersect_box(index_ray, *frame.whole_box, &whole_enter, &whole_exit) &&
-            t_enter > whole_enter + 1e-4)
-          offset = 0.0f;
-        const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
-        PixelOut out;
-        if constexpr (requires { field.owned_interval(ray, &t_enter, &t_exit); }) {
-          out = march_brick(field, ctx, ray, view, float(t_enter), float(t_exit), offset, p.mode, &counters);
-        } else switch (p.mode) {
-          case RenderMode::fixed:
-            out = ctx.labels ? march_fixed_labels(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
-                  : ctx.preintegration
-                      ? march_fixed_preintegrated(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
-                  : ctx.gradient_opacity
-                      ? march_fixed_gradient_opacity(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters)
-                      : march_fixed(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::mip:
-            out = march_mip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::minip:
-            out = march_minip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::aip:
-            out = march_aip(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::additive:
-            out = march_additive(field, ctx, ray, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::iso:
-            out = march_iso(field, ctx, ray, view, float(t_enter), float(t_exit), offset, &counters);
-            break;
-          case RenderMode::das:
-          case RenderMode::das_iso: {
-            const bool first_hit = p.mode == RenderMode::das_iso;
-            if (ctx.das_bounds) {
-              out = march_das_bounded(field, ctx, ray, view, float(t_enter), float(t_exit), offset, first_hit, &counters);
-              break;
-            }
-            out = p.das.step_gradient == Filter::nearest
-                      ? march_das<Field, Filter::nearest>(field, *gradients, ctx, ray, view, float(t_enter),
-                                                          float(t_exit), offset, first_hit, &counters)
-                      : march_das<Field, Filter::trilinear>(field, *gradients, ctx, ray, view, float(t_enter),
-                                                            float(t_exit), offset, first_hit, &counters);
-            break;
-          }
-        }
+        const PixelMarch m = march_pixel(field, geometry, frame, clip, ctx, p, gradients, px, py, INFINITY, &counters);
+        if (!m.met) continue;
+        const PixelOut& out = m.out;
         float* dst = &result.image.pixels[(std::size_t(py) * p.width + px) * 4];
         dst[0] = out.color.r;
         dst[1] = out.color.g;
@@ -392,12 +418,13 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   return result;
 }
 
-template <class T, Filter F>
-RenderResult render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
-                           const GradientTable* gradients, Clock::time_point start, double preprocess_ms) {
+template <class T, Filter F, class Cast>
+decltype(auto) render_voxels(const Volume& volume, const RayContext& ctx, const RenderParams& p,
+                             const GradientTable* gradients, Clock::time_point start, double preprocess_ms,
+                             const Cast& cast) {
   if (p.brick && !(p.mode == RenderMode::das || p.mode == RenderMode::das_iso))
-    return cast_all(BrickField<T, F>(volume, *p.brick, gradients), volume, ctx, p, nullptr, start, preprocess_ms);
-  return cast_all(VoxelField<T, F>(volume), volume, ctx, p, gradients, start, preprocess_ms);
+    return cast(BrickField<T, F>(volume, *p.brick, gradients), volume, ctx, p, nullptr, start, preprocess_ms);
+  return cast(VoxelField<T, F>(volume), volume, ctx, p, gradients, start, preprocess_ms);
 }
 
 // The projections read values only: no shading, no gradients.
@@ -473,9 +500,13 @@ void check_labels(const LabelScene& labels, const Volume& volume, const RenderPa
   if (p.brick) throw Error(ErrorKind::unsupported, "labels: not drawn in sort-last bricks");
 }
 
-}  // namespace
-
-RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params) {
+// What every render sets up (validation, fuzzy enhancement, the classification table, the
+// context, gradients, empty-space skipping, labels, pre-integration: the preprocessing stage),
+// then `cast(field, geometry, ctx, params, gradients, start, preprocess_ms)` on the volume's
+// own field: cast_all for a whole image, one pixel's ray for a probe (probe_pixel_ray).
+template <class Cast>
+decltype(auto) set_up_and_cast(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params,
+                               const Cast& cast) {
   const Clock::time_point start = Clock::now();
   validate(params);
   if (params.brick) check_brick(prepared.volume(), params);
@@ -556,12 +587,39 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
   // DAS bricks march in the brick's own index space: the crop box moves with it.
   const RenderParams shifted = params.brick && is_das(params.mode) ? shift_crop(params) : RenderParams{};
   const RenderParams& run = params.brick && is_das(params.mode) ? shifted : params;
-  if (cubic) return cast_all(CubicField(*coefficients), *source, ctx, run, gradients, start, preprocess_ms);
+  if (cubic) return cast(CubicField(*coefficients), *source, ctx, run, gradients, start, preprocess_ms);
   return visit_scalar(source->type(), [&](auto tag) {
     using T = decltype(tag);
     return params.filter == Filter::nearest
-               ? render_voxels<T, Filter::nearest>(*source, ctx, run, gradients, start, preprocess_ms)
-               : render_voxels<T, Filter::trilinear>(*source, ctx, run, gradients, start, preprocess_ms);
+               ? render_voxels<T, Filter::nearest>(*source, ctx, run, gradients, start, preprocess_ms, cast)
+               : render_voxels<T, Filter::trilinear>(*source, ctx, run, gradients, start, preprocess_ms, cast);
+  });
+}
+
+}  // namespace
+
+RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params) {
+  return set_up_and_cast(prepared, tf, params, [](const auto& field, auto&&... rest) { return cast_all(field, rest...); });
+}
+
+void probe_pixel_ray(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params, int px,
+                     int py, const PixelRayVisitor& visit) {
+  if (px < 0 || py < 0 || px >= params.width || py >= params.height)
+    throw Error(ErrorKind::argument, "pixel (" + std::to_string(px) + ", " + std::to_string(py) + ") is outside the " +
+                                         std::to_string(params.width) + "x" + std::to_string(params.height) + " image");
+  if (params.brick) throw Error(ErrorKind::unsupported, "a pixel's ray: not in brick (sort-last) renders");
+  set_up_and_cast(prepared, tf, params, [&](const auto& field, const Volume& geometry, const RayContext& ctx,
+                                            const RenderParams& p, const GradientTable* gradients, auto, double) {
+    const RayFrame frame = volume_frame(geometry, p);
+    const RayClip clip(p);
+    RayCounters counters;
+    const PixelMarch whole = march_pixel(field, geometry, frame, clip, ctx, p, gradients, px, py, INFINITY, &counters);
+    PixelRay ray{whole.met, whole.ray, whole.t_enter, whole.t_exit, ctx.isovalue};
+    visit(ray, [&](double t_limit_mm) {
+      const PixelMarch cut = march_pixel(field, geometry, frame, clip, ctx, p, gradients, px, py, float(t_limit_mm), &counters);
+      return PixelRaySample{cut.out.color, cut.out.depth_mm};
+    });
+    return 0;
   });
 }
 
