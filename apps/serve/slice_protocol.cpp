@@ -94,14 +94,4 @@ LabelColors label_colors_for(const LabelColors& table, const LabelView& view) {
   return out;
 }
 
-std::string label_style_key(const LabelColors& colors) {
-  std::string key;
-  char buffer[96];
-  for (const auto& [label, s] : colors.entries()) {
-    std::snprintf(buffer, sizeof buffer, "%d:%.4f,%.4f,%.4f,%.4f,%d;", label, s.r, s.g, s.b, s.opacity, int(s.visible));
-    key += buffer;
-  }
-  return key;
-}
-
 }  // namespace dasray::serve

@@ -67,8 +67,5 @@ SlicePlane slice_plane_for(const SliceRequest& request, const Volume& volume);
 ResliceParams reslice_params_for(const SliceRequest& request);
 // The file's table with the page's overrides applied.
 LabelColors label_colors_for(const LabelColors& table, const LabelView& view);
-// A key that changes whenever the styles change (visibility, opacity, colour): the label scene
-// of the 3D view is cached under it.
-std::string label_style_key(const LabelColors& colors);
 
 }  // namespace dasray::serve

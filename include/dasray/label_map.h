@@ -42,6 +42,10 @@ class LabelColors {
   std::map<int, LabelStyle> entries_;
 };
 
+// A key that changes whenever the styles change (visibility, opacity, colour): what a cached
+// label scene is kept under (serve's 3D view, the Python module).
+std::string label_style_key(const LabelColors& colors);
+
 // Reads a label colour table, telling the two formats apart line by line:
 //  - ITK-SNAP label description: `IDX R G B A VIS MSH "LABEL"` (R, G, B 0..255, A 0..1,
 //    VIS 0/1), `#` comments;

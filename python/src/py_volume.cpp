@@ -212,10 +212,39 @@ PreparedVolume PyVolume::prepared() {
 void PyVolume::modified() {
   std::lock_guard lock(mutex_);
   prepared_.reset();
+  kept_scene_ = {};
   if (may_change_) {
     fingerprint_ = ~fingerprint(volume_->bytes());  // forces refresh_locked to re-read the range
     refresh_locked();
   }
+}
+
+std::shared_ptr<const LabelScene> PyVolume::label_scene(const std::shared_ptr<const Volume>& scan,
+                                                         const LabelColors& colors, double smoothing_voxels) {
+  std::lock_guard lock(mutex_);
+  refresh_locked();
+  const std::string styles = label_style_key(colors);
+  KeptLabelScene& k = kept_scene_;
+  const bool same = k.scene && k.scan.lock() == scan && k.labels.lock() == volume_ && k.styles == styles &&
+                    k.smoothing_voxels == smoothing_voxels;
+  if (!same) {
+    // Built under the lock: a second render of the same labels waits for this one's scene.
+    k = {std::make_shared<const LabelScene>(labels_on_grid(*volume_, *scan), colors,
+                                            LabelSurfaceParams{smoothing_voxels}),
+         scan, volume_, styles, smoothing_voxels};
+    ++label_scenes_built_;
+  }
+  return k.scene;
+}
+
+bool PyVolume::has_label_scene() const {
+  std::lock_guard lock(mutex_);
+  return kept_scene_.scene != nullptr;
+}
+
+int PyVolume::label_scenes_built() const {
+  std::lock_guard lock(mutex_);
+  return label_scenes_built_;
 }
 
 bool PyVolume::has_cached(PreparedPart part) const {

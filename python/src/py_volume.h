@@ -12,6 +12,7 @@
 #include <string>
 
 #include "dasray/io_medical.h"
+#include "dasray/label_map.h"
 #include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/volume.h"
@@ -61,6 +62,17 @@ class PyVolume {
   // Whether the prepared volume holds `part` (built by an earlier render, not yet dropped).
   bool has_cached(PreparedPart part) const;
 
+  // This volume as a label map drawn in renders of `scan` (label_map.h: resampled to the scan's
+  // grid, one smoothed surface per label): built on the first render, then kept for the next
+  // one with the same scan voxels, styles and smoothing -- building it costs far more than a
+  // render. A change of this volume's voxels, of the scan's, or modified() rebuilds it. Call
+  // without the GIL.
+  std::shared_ptr<const LabelScene> label_scene(const std::shared_ptr<const Volume>& scan, const LabelColors& colors,
+                                                double smoothing_voxels);
+  // Whether a label scene is kept, and how many this volume built (for tests).
+  bool has_label_scene() const;
+  int label_scenes_built() const;
+
  private:
   void refresh_locked();
 
@@ -75,6 +87,15 @@ class PyVolume {
   mutable std::mutex mutex_;
   std::uint64_t fingerprint_ = 0;
   std::optional<PreparedVolume> prepared_;  // made on the first render
+  // The kept label scene and what it was built for (label_scene()).
+  struct KeptLabelScene {
+    std::shared_ptr<const LabelScene> scene;
+    std::weak_ptr<const Volume> scan, labels;
+    std::string styles;
+    double smoothing_voxels = 0;
+  };
+  KeptLabelScene kept_scene_;
+  int label_scenes_built_ = 0;
 };
 
 }  // namespace dasray::python

@@ -114,12 +114,14 @@ Rendering render_volume(const std::shared_ptr<PyVolume>& volume, std::vector<std
         const PreparedVolume prepared = volume->prepared();
         // The CLI's own decisions (preset, first picture, framing), so both make the same picture.
         cli::RenderDecision decision = request.decide(params, prepared, nullptr, &out.notes);
-        std::optional<LabelScene> labels;
+        std::shared_ptr<const LabelScene> labels;
         if (label_request.labels) {
-          labels.emplace(labels_on_grid(*label_request.labels->current(), prepared.volume()),
-                         label_request.colors ? read_label_colors(*label_request.colors) : LabelColors{},
-                         LabelSurfaceParams{label_request.smoothing_voxels});
-          decision.params.labels = &*labels;
+          // The colour table is read each time (a user may have edited it): the scene is
+          // rebuilt only when the styles in it changed.
+          labels = label_request.labels->label_scene(
+              volume->current(), label_request.colors ? read_label_colors(*label_request.colors) : LabelColors{},
+              label_request.smoothing_voxels);
+          decision.params.labels = labels.get();
         } else if (label_request.only) {
           throw Error(ErrorKind::argument, "labels_only needs labels");
         }

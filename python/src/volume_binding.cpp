@@ -82,6 +82,8 @@ py::dict info_dict(PyVolume& v) {
   d["cached_macrocells"] = v.has_cached(PreparedPart::macrocells);
   d["cached_das_bounds"] = v.has_cached(PreparedPart::das_bounds);
   d["cached_cubic"] = v.has_cached(PreparedPart::bspline_coefficients);
+  d["cached_label_scene"] = v.has_label_scene();
+  d["label_scenes_built"] = v.label_scenes_built();
   return d;
 }
 

@@ -49,3 +49,37 @@ def test_bad_label_requests_raise_with_the_message(tmp_path):
         dasray.render(scan, labels=sphere_labels(20, (10, 10, 10), 4), label_colors=bad, size=(16, 16))
     with pytest.raises(Exception, match="fixed"):
         dasray.render(scan, labels=sphere_labels(20, (10, 10, 10), 4), mode="mip", size=(16, 16))
+
+
+def test_the_label_scene_is_kept_on_the_labels_volume(tmp_path):
+    """A labels Volume keeps the scene a render built (resampling and per-label smoothing cost
+    far more than the render): the same scan, styles and smoothing reuse it and give the same
+    picture as a fresh build; a change of any of them, or of the label voxels, rebuilds it."""
+    scan = dasray.Volume(np.zeros((40, 40, 40), np.int16))
+    array = sphere_labels().astype(np.uint16)
+    labels = dasray.Volume(array)
+    table = tmp_path / "seg.ctbl"
+    table.write_text("0 background 0 0 0 0\n2 lesion 20 60 255 255\n")
+    look = dict(labels_only=True, size=(48, 48), ortho=True)
+    assert not labels.info()["cached_label_scene"]
+    first = dasray.render(scan, labels=labels, label_colors=table, **look).rgb
+    assert labels.info()["cached_label_scene"] and labels.info()["label_scenes_built"] == 1
+    again = dasray.render(scan, labels=labels, label_colors=table, view="left", **look).rgb
+    assert labels.info()["label_scenes_built"] == 1
+    fresh = dasray.render(scan, labels=dasray.Volume(array.copy()), label_colors=table, view="left", **look).rgb
+    assert np.array_equal(again, fresh)
+    # New styles, a new smoothing, another scan: each builds once more.
+    table.write_text("0 background 0 0 0 0\n2 lesion 255 40 20 255\n")
+    red = dasray.render(scan, labels=labels, label_colors=table, **look).rgb
+    assert labels.info()["label_scenes_built"] == 2 and not np.array_equal(red, first)
+    dasray.render(scan, labels=labels, label_colors=table, label_smoothing=0.5, **look)
+    assert labels.info()["label_scenes_built"] == 3
+    dasray.render(dasray.Volume(np.zeros((40, 40, 40), np.int16)), labels=labels, label_colors=table,
+                  label_smoothing=0.5, **look)
+    assert labels.info()["label_scenes_built"] == 4
+    # Label voxels edited in place (the Volume wraps the array): the next render sees them.
+    array[:] = 0
+    assert dasray.render(scan, labels=labels, label_colors=table, label_smoothing=0.5, **look).rgb.sum() == 0
+    assert labels.info()["label_scenes_built"] == 5
+    labels.modified()
+    assert not labels.info()["cached_label_scene"]

@@ -1,7 +1,8 @@
 // Label colour tables: ITK-SNAP label description files and 3D Slicer colour tables, and the
-// default palette for labels a table does not list.
+// default palette for labels a table does not list, and the key a cached scene is kept under.
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -102,6 +103,16 @@ LabelStyle default_label_style(int label) {
   }
   s.r = rgb[0], s.g = rgb[1], s.b = rgb[2];
   return s;
+}
+
+std::string label_style_key(const LabelColors& colors) {
+  std::string key;
+  char buffer[96];
+  for (const auto& [label, s] : colors.entries()) {
+    std::snprintf(buffer, sizeof buffer, "%d:%.4f,%.4f,%.4f,%.4f,%d;", label, s.r, s.g, s.b, s.opacity, int(s.visible));
+    key += buffer;
+  }
+  return key;
 }
 
 LabelStyle LabelColors::style(int label) const {
