@@ -6,12 +6,14 @@
 
 #include "dasray/camera.h"
 #include "dasray/error.h"
+#include "dasray/io.h"
 #include "dasray/phantom.h"
 #include "dasray/pixel_ray.h"
 #include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/surface_pick.h"
 #include "dasray/transfer_function.h"
+#include "test_support.h"
 
 using namespace dasray;
 
@@ -211,5 +213,50 @@ TEST(PixelRay, TheWholeMarchIsThePicturesPixel) {
         });
       }
     }
+  }
+}
+
+// The head CT with the soft-tissue preset, as the viewer shows it: in the composite modes the
+// pick lies where the user sees something -- not in front of the skin's first crossing, and
+// never behind the bone, which the preset makes opaque (over the forehead the skin is thin and
+// the point is on the bone) -- and the probe's march is the picture's pixel on real voxels,
+// shaded (the packet core draws the picture).
+TEST(SurfacePick, HeadCtSoftTissuePicksBetweenTheSkinAndTheBone) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  const PreparedVolume head(read_volume(dir / "ct_head_invesalius_0051" / "ct0051.nhdr"));
+  const TransferFunction tf = make_preset("ct-soft", head.volume());
+  RenderParams p;
+  p.width = 160, p.height = 100;
+  int bone_rays = 0;
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das}) {
+    p.mode = mode;
+    for (auto [px, py] : {std::pair{80, 50}, std::pair{70, 40}, std::pair{90, 60}, std::pair{80, 30}}) {
+      const SurfacePick pick = pick_surface(head, tf, p, px, py);
+      RenderParams iso = p;
+      iso.mode = RenderMode::iso;
+      const SurfacePick skin = pick_surface(head, tf, iso, px, py);  // T = the preset's first opaque value
+      iso.isovalue = 400;
+      const SurfacePick bone = pick_surface(head, tf, iso, px, py);
+      ASSERT_TRUE(pick.hit && skin.hit) << px << "," << py;
+      EXPECT_GE(pick.depth_mm, skin.depth_mm - 0.5) << px << "," << py;
+      if (bone.hit) {
+        EXPECT_LT(pick.depth_mm, bone.depth_mm + 1.0) << px << "," << py;
+      }
+      bone_rays += bone.hit;
+    }
+  }
+  EXPECT_GE(bone_rays, 4);  // the check above was made
+  for (RenderMode mode : {RenderMode::fixed, RenderMode::das, RenderMode::mip, RenderMode::iso}) {
+    p.mode = mode;
+    const RenderResult picture = render(head, tf, p);
+    for (int py = 5; py < p.height; py += 19)
+      for (int px = 7; px < p.width; px += 23)
+        probe_pixel_ray(head, tf, p, px, py, [&](const PixelRay&, const PixelRayMarch& march) {
+          const PixelRaySample s = march(INFINITY);
+          const float* rgba = &picture.image.pixels[(std::size_t(py) * p.width + px) * 4];
+          EXPECT_EQ(s.color.r, rgba[0]) << int(mode) << " " << px << "," << py;
+          EXPECT_EQ(s.color.g, rgba[1]) << int(mode) << " " << px << "," << py;
+          EXPECT_EQ(s.color.a, rgba[3]) << int(mode) << " " << px << "," << py;
+        });
   }
 }
