@@ -12,7 +12,7 @@ import { drawPlaneOutlines } from './plane_outlines.js';
 import { fillLabelPanel } from './labels_panel.js';
 import { createGradientEditor } from './gradient_editor.js';
 import { HANDLE_PX, clipFacingCamera, clipPolygon, clipCentre, dragClip, dragFace, drawHandles, fullCrop, handleAt,
-  roundedCrop } from './handles3d.js';
+  rotateClip, roundedCrop } from './handles3d.js';
 import { project } from './plane_outlines.js';
 
 const $ = (id) => document.getElementById(id);
@@ -107,7 +107,8 @@ function onText(m) {
     probe.pick = m;
     if (!m.hit) return message('no surface under the pointer');
     state.cross = m.point;
-    message(`crosshair on the surface at ${m.point.map((x) => x.toFixed(1)).join(', ')} mm (T ${m.isovalue.toFixed(1)})`);
+    const how = m.rule === 'first hit' ? `T ${m.isovalue.toFixed(1)}` : m.rule;
+    message(`crosshair on the picture at ${m.point.map((x) => x.toFixed(1)).join(', ')} mm (${how})`);
     sliceChanged('cross', false);
   } else if (m.type === 'opening') {
     message(`loading ${m.path}…`);
@@ -354,12 +355,13 @@ canvas.addEventListener('pointerdown', (e) => {
   // A crop or clip handle under the pointer takes the drag before the camera does.
   const grab = e.button === 0 && lastHeader && lastHeader.projection && info && info.scan &&
     handleAt(lastHeader.projection, info.scan, state, ...framePixel(e), HANDLE_PX * (lastHeader.canvas_width / canvas.clientWidth) * 1.5);
-  const kind = grab ? grab.kind : dragKind(e);
+  // Shift on the clip plane's handle turns the plane instead of moving it.
+  const kind = grab ? (grab.kind === 'clip' && e.shiftKey ? 'clip-turn' : grab.kind) : dragKind(e);
   if (!kind) return;
   e.preventDefault();
   canvas.setPointerCapture(e.pointerId);
   drag = { kind, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, wl: effectiveWindowLevel(),
-    pick: e.button === 0 && (e.ctrlKey || e.metaKey) && !grab, key: grab && grab.key,
+    pick: e.button === 0 && (e.ctrlKey || e.metaKey) && !grab, key: grab && grab.key, pivot: grab && grab.centre,
     crop: [...(state.crop || fullCrop(info.scan))] };
 });
 canvas.addEventListener('pointermove', (e) => {
@@ -384,6 +386,10 @@ canvas.addEventListener('pointermove', (e) => {
     drag.wl = [Math.max(1, w + dx * k * 2), l - dy * k * 2];
     setWindowLevel(...drag.wl);
     syncControls();
+  } else if (drag.kind === 'clip-turn') {
+    state.clip = rotateClip(state.clip, drag.pivot, lastHeader.projection, dx, dy, 0.5);
+    syncControls();
+    drawOutlines();
   } else if (drag.kind === 'crop' || drag.kind === 'clip') {
     const f = lastHeader.canvas_width / canvas.clientWidth, pr = lastHeader.projection;
     if (drag.kind === 'crop') {

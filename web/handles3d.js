@@ -1,6 +1,7 @@
 // Crop and clip edited in the 3D pane: the crop box drawn as a wireframe with a handle on each
 // face (drag one to move that face), and the clip plane drawn where it cuts the volume with a
-// handle at its centre (drag it to move the plane along its normal). Geometry only: the page
+// handle at its centre (drag it to move the plane along its normal, shift-drag it to turn the
+// plane about the view's axes through that point). Geometry only: the page
 // (app.js) hit-tests, drags and sends the view message's "crop" ([x0,x1,y0,y1,z0,z1], voxel
 // indices inclusive, render.h CropBox) and "clip" ([nx,ny,nz,d]: the renderer keeps n . p <= d).
 import { project } from './plane_outlines.js';
@@ -98,6 +99,22 @@ export function dragClip(clip, centre, pr, dx, dy, mmPerPx) {
   if (len2 * mmPerPx * mmPerPx > 0.04) mm = (dx * v[0] + dy * v[1]) / len2;
   else mm = (dot(unit, pr.forward) < 0 ? dy : -dy) * mmPerPx;
   return [...clip.slice(0, 3), clip[3] + mm * len];
+}
+
+// Turns the plane about the view's axes through `pivot` (the handle's point, which stays on
+// the plane) by a pointer move of (dx, dy) CSS pixels, `degPerPx` degrees a pixel: a move to
+// the right turns the side facing the eye towards the image right (about the view's up axis),
+// a move down turns it down (about the view's right axis), as a trackball turns what it holds.
+// The normal keeps its length; returns the new plane.
+export function rotateClip(clip, pivot, pr, dx, dy, degPerPx) {
+  const n = clip.slice(0, 3), back = scale(pr.forward, -1);
+  let r = dot(n, pr.right), u = dot(n, pr.up), b = dot(n, back);
+  const rest = sub(n, add(add(scale(pr.right, r), scale(pr.up, u)), scale(back, b)));
+  const th = (dx * degPerPx * Math.PI) / 180, ph = (dy * degPerPx * Math.PI) / 180;
+  [r, b] = [r * Math.cos(th) + b * Math.sin(th), b * Math.cos(th) - r * Math.sin(th)];
+  [u, b] = [u * Math.cos(ph) - b * Math.sin(ph), b * Math.cos(ph) + u * Math.sin(ph)];
+  const m = add(add(add(scale(pr.right, r), scale(pr.up, u)), scale(back, b)), rest);
+  return [...m, dot(m, pivot)];
 }
 
 // Draws the crop box and its handles (editing crop) and the clip plane (editing clip) on the

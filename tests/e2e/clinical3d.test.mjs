@@ -1,12 +1,14 @@
 // The 3D pane's clinical tools end to end (issue 19), in Debian's chromium against `dasray serve`
 // on the asymmetric phantom (phantom_files.mjs), served with --root so the file picker works:
 //  - ctrl-click on the left marker's face from the patient's left puts the crosshair on the
-//    surface point the iso crossing gives analytically, and the slice panes follow; a click on
-//    empty space says so;
+//    surface point the das-iso crossing gives analytically, and the slice panes follow; in the
+//    DAS composite the same click picks inside the face (opacity 0.5); a click on empty space
+//    says so;
 //  - "centre" makes the camera orbit the crosshair: it stays at the image centre from any side;
 //  - dragging the crop box's +x face handle moves that face by the pixels' worth of voxels and
 //    cuts the marker away; the clip plane's handle moves the plane along its normal (facing the
-//    eye: by vertical motion; seen side-on: by its screen image);
+//    eye: by vertical motion; seen side-on: by its screen image); shift-dragging it turns the
+//    plane about the view's axes through the handle, kept in the URL;
 //  - a gradient-opacity curve of 0 makes the view empty, of 1 gives the picture without one;
 //  - the clinical presets are in the menu, grouped; CT-Bone's picture equals `dasray render
 //    --preset CT-Bone`'s, CT-MIP switches to MIP;
@@ -71,7 +73,7 @@ try {
   // The left marker (index x 78..88, value 1000, all else 0 around it) seen from the patient's
   // left: with T = 300 its face is where the trilinear value crosses 300 between voxels 88
   // (1000) and 89 (0), index 88.7, world x = -48 + 88.7 = 40.7; its centre is y = z = 0.
-  await page.goto(`${server.url}#layout=3d&az=90&el=0&iso=300&mode=das`);
+  await page.goto(`${server.url}#layout=3d&az=90&el=0&iso=300&mode=das-iso`);
   let h = await stillAfter(page, 0);
   const face = [40.7, 0, 0];
   let at = await projectWorld(page, face);
@@ -92,6 +94,23 @@ try {
     () => check(false, 'the three slice panes moved to the picked point'));
   const sag = await page.evaluate(() => window.dasray.panes.sagittal.header);
   check(sag.index === 89 || sag.index === 88, `sagittal pane at index ${sag.index} (the face lies between 88 and 89)`);
+  // In the DAS composite the pick is where the ray's opacity reaches 0.5 (or its largest
+  // contribution), on the same pixel's ray: just inside the face, not on it.
+  await page.evaluate(() => { window.dasray.pick = null; });
+  let before0 = await show(page, { mode: 'das' });
+  await stillAfter(page, before0);
+  await page.keyboard.down('Control');
+  await page.mouse.click(...at.css);
+  await page.keyboard.up('Control');
+  await page.waitForFunction(() => window.dasray.pick, null, { timeout: 30000 });
+  const inside = await page.evaluate(() => window.dasray.pick);
+  check(inside.hit && ['opacity 0.5', 'max contribution'].includes(inside.rule) && inside.point[0] < 40.7 &&
+    inside.point[0] > 40.7 - 10 && Math.abs(inside.point[1] - pick.point[1]) < 0.05,
+    `in the DAS composite the pick (${inside.rule}) is inside the marker on the same ray: x = ${inside.point && inside.point[0].toFixed(3)}`);
+  check((await page.textContent('#message')).includes(inside.rule), 'and the page names the rule');
+  await page.evaluate(() => { window.dasray.pick = null; });
+  before0 = await show(page, { cross: pick.point });  // the rest runs in the DAS composite
+  await stillAfter(page, before0);
   // A ctrl-click on empty space (the image corner) finds nothing.
   await page.evaluate(() => { window.dasray.pick = null; });
   const r = await page.evaluate(() => { const b = document.getElementById('view').getBoundingClientRect(); return [b.right - 300, b.top + 5]; });
@@ -182,6 +201,30 @@ try {
   const expected = clip1[3] - 60 / cssPerMm;
   check(Math.abs(clip2[3] - expected) < 0.05 * Math.abs(60 / cssPerMm),
     `side-on, a 60 px drag moves the plane ${(clip1[3] - clip2[3]).toFixed(2)} mm (expected ${(60 / cssPerMm).toFixed(2)})`);
+  // Shift-drag on the handle turns the plane about the view's up axis (superior) through the
+  // handle's point, half a degree a pixel: 60 px right turns the anterior normal 30 degrees
+  // towards the eye (+x, the patient's left); the turned plane is in the URL.
+  h = await stillAfter(page, h.seq);
+  c = await page.evaluate(async () => {
+    const { clipCentre, clipPolygon } = await import('/handles3d.js');
+    const scan = (await (await fetch('/api/info')).json()).scan;
+    return clipCentre(clipPolygon(scan, window.dasray.state.clip));
+  });
+  cAt = await projectWorld(page, c);
+  const stillBytes = () => page.evaluate(() => window.dasray.still.blob.arrayBuffer().then((b) => [...new Uint8Array(b)].join()));
+  const movedPicture = await stillBytes();
+  await page.keyboard.down('Shift');
+  await drag(page, cAt.css, [cAt.css[0] + 60, cAt.css[1]]);
+  await page.keyboard.up('Shift');
+  const clip3 = await page.evaluate(() => window.dasray.state.clip);
+  const n3 = clip3.slice(0, 3), turn = Math.acos(Math.max(-1, Math.min(1, -n3[1] / Math.hypot(...n3)))) * 180 / Math.PI;
+  check(Math.abs(turn - 30) < 0.5 && n3[0] > 0 && Math.abs(n3[2]) < 1e-6 && Math.abs(Math.hypot(...n3) - 1) < 1e-9,
+    `shift-drag turns the plane 30 degrees about the view's up axis towards the eye: normal ${n3.map((x) => x.toFixed(3))} (${turn.toFixed(2)} degrees)`);
+  check(Math.abs(n3[0] * c[0] + n3[1] * c[1] + n3[2] * c[2] - clip3[3]) < 1e-6, 'the turned plane still passes through the handle');
+  check(page.url().includes(`clip=${clip3.join(',')}`), 'the turned plane is in the URL');
+  h = await stillAfter(page, h.seq);
+  check((await stillBytes()) !== movedPicture, 'the picture shows the turned cut');
+  await page.screenshot({ path: path.join(opt.out, 'clinical3d-clip-turned.png') });
   await page.click('#clip-clear');
   await page.uncheck('#edit-clip');
 
