@@ -254,9 +254,12 @@ PixelMarch march_pixel(const Field& field, const Volume& geometry, const RayFram
   const bool hit = intersect_box(index_ray, frame.box, &t_enter, &t_exit);
   counters->sampling_ticks += stage_ticks() - setup;
   if (!hit || !clip.narrow(ray, world_ray, &t_enter, &t_exit)) return m;
-  t_exit = std::min(t_exit, double(t_limit));
-  m.met = true, m.t_enter = t_enter, m.t_exit = t_exit;
-  if (t_exit <= t_enter) return m;  // cut before the entry: nothing marched
+  m.met = true;
+  if (t_limit < t_exit) {
+    t_exit = t_limit;
+    if (t_exit <= t_enter) return m;  // cut before the entry: nothing marched
+  }
+  m.t_enter = t_enter, m.t_exit = t_exit;
   ++counters->rays;
   float offset = p.jitter ? pixel_jitter(px, py) : 0.5f;
   double whole_enter, whole_exit;
