@@ -7,6 +7,7 @@
 #include "dasray/camera.h"
 #include "dasray/error.h"
 #include "dasray/io.h"
+#include "dasray/label_map.h"
 #include "dasray/phantom.h"
 #include "dasray/pixel_ray.h"
 #include "dasray/prepared_volume.h"
@@ -259,4 +260,27 @@ TEST(SurfacePick, HeadCtSoftTissuePicksBetweenTheSkinAndTheBone) {
           EXPECT_EQ(s.color.a, rgba[3]) << int(mode) << " " << px << "," << py;
         });
   }
+}
+
+// Label surfaces are part of the composite picture: with the scan transparent, the pick is on
+// the label's sphere (radius 10 voxels, less what the one-voxel smoothing rounds off) -- where
+// the viewer draws it, which rendering the view in the iso mode never saw.
+TEST(SurfacePick, LabelSurfacesArePicked) {
+  Volume scan({48, 48, 48}, ScalarType::int16);
+  scan.update_range();
+  Volume labels({48, 48, 48}, ScalarType::uint16);
+  for (int k = 0; k < 48; ++k)
+    for (int j = 0; j < 48; ++j)
+      for (int i = 0; i < 48; ++i)
+        if ((i - 23.5) * (i - 23.5) + (j - 23.5) * (j - 23.5) + (k - 23.5) * (k - 23.5) <= 100) labels.set_value(i, j, k, 3);
+  labels.update_range();
+  const LabelScene scene(labels, LabelColors{});
+  RenderParams p = front_view(RenderMode::fixed);
+  p.labels = &scene;
+  const SurfacePick pick = pick_surface(scan, transparent_transfer_function(), p, 32, 24);
+  ASSERT_TRUE(pick.hit);
+  EXPECT_EQ(pick.rule, PickRule::half_opacity);
+  const Vec3 centre{23.5, 23.5, 23.5};
+  EXPECT_NEAR(length(pick.point_mm - centre), 10, 0.6);
+  EXPECT_LT(pick.point_mm.y, centre.y);  // the near side
 }
