@@ -284,3 +284,20 @@ TEST(SurfacePick, LabelSurfacesArePicked) {
   EXPECT_NEAR(length(pick.point_mm - centre), 10, 0.6);
   EXPECT_LT(pick.point_mm.y, centre.y);  // the near side
 }
+
+// With a gradient-opacity curve the opacity depends on the shading gradient, so the pick marches
+// shaded, as the picture does: the depth is the one the picture's own opacity gives (the cut
+// march against the whole one, shaded and unshaded pictures being different).
+TEST(SurfacePick, GradientOpacityPicksOnThePicturesOpacity) {
+  const Volume v = shell_and_core();
+  TransferFunction tf = shell_tf(1 - std::pow(2.0, -0.25));
+  tf.set_gradient_opacity({{0, 1.0f}, {50, 1.0f}, {100, 0.2f}});
+  RenderParams p = front_view(RenderMode::fixed);
+  const PreparedVolume prepared = PreparedVolume::borrow(v);
+  const SurfacePick pick = pick_surface(prepared, tf, p, 32, 24);
+  ASSERT_TRUE(pick.hit);
+  probe_pixel_ray(prepared, tf, p, 32, 24, [&](const PixelRay&, const PixelRayMarch& march) {
+    EXPECT_GE(march(pick.depth_mm).color.a, 0.5f);
+    EXPECT_LT(march(pick.depth_mm - 0.01).color.a, 0.5f);
+  });
+}

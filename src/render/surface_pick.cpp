@@ -60,9 +60,10 @@ const char* pick_rule_name(PickRule rule) {
 
 SurfacePick pick_surface(const PreparedVolume& prepared, const TransferFunction& tf, const RenderParams& params, int px,
                          int py) {
-  // Colour does not move a depth: unshaded, so no gradient table is built for the fixed mode.
+  // Colour does not move a depth: unshaded, so no gradient table is built for the fixed mode --
+  // unless a gradient-opacity curve reads the shading gradient (the table's) for its opacity.
   RenderParams p = params;
-  p.shading.enabled = false;
+  if (!tf.has_gradient_opacity()) p.shading.enabled = false;
   p.cancel = nullptr;
   SurfacePick pick;
   probe_pixel_ray(prepared, tf, p, px, py, [&](const PixelRay& ray, const PixelRayMarch& march) {
