@@ -42,6 +42,13 @@ const projectWorld = (page, p) => page.evaluate(async (p) => {
     perCss: h.canvas_width / r.width };
 }, p);
 
+// The clip plane's handle: the centre of the polygon where the plane cuts the volume (world mm).
+const clipHandle = (page) => page.evaluate(async () => {
+  const { clipCentre, clipPolygon } = await import('/handles3d.js');
+  const scan = (await (await fetch('/api/info')).json()).scan;
+  return clipCentre(clipPolygon(scan, window.dasray.state.clip));
+});
+
 // Mean brightness of the 3D canvas in a (2r+1)^2 pixel square around canvas pixel (x, y).
 const brightnessAt = (page, [x, y], r = 3) => page.evaluate(({ x, y, r }) => {
   const c = document.getElementById('view'), d = c.getContext('2d').getImageData(Math.round(x) - r, Math.round(y) - r, 2 * r + 1, 2 * r + 1).data;
@@ -172,11 +179,7 @@ try {
   const clip0 = await page.evaluate(() => window.dasray.state.clip);
   check(Math.abs(clip0[1] + 1) < 1e-6 && Math.abs(clip0[3]) < 1e-6, `"clip ⟂ view" from the front: normal towards the eye, through the crosshair (${clip0})`);
   h = await stillAfter(page, h.seq);
-  let c = await page.evaluate(async () => {
-    const { clipCentre, clipPolygon } = await import('/handles3d.js');
-    const scan = (await (await fetch('/api/info')).json()).scan;
-    return clipCentre(clipPolygon(scan, window.dasray.state.clip));
-  });
+  let c = await clipHandle(page);
   let cAt = await projectWorld(page, c);
   await drag(page, cAt.css, [cAt.css[0], cAt.css[1] - 100]);
   const clip1 = await page.evaluate(() => window.dasray.state.clip);
@@ -188,11 +191,7 @@ try {
   // drag of N px to the right moves the plane N / (px per mm) mm posteriorly.
   before = await show(page, { az: 90 });
   h = await stillAfter(page, before);
-  c = await page.evaluate(async () => {
-    const { clipCentre, clipPolygon } = await import('/handles3d.js');
-    const scan = (await (await fetch('/api/info')).json()).scan;
-    return clipCentre(clipPolygon(scan, window.dasray.state.clip));
-  });
+  c = await clipHandle(page);
   cAt = await projectWorld(page, c);
   const cAt1 = await projectWorld(page, [c[0], c[1] - 1, c[2]]);
   const cssPerMm = Math.hypot(cAt1.css[0] - cAt.css[0], cAt1.css[1] - cAt.css[1]);
@@ -205,11 +204,7 @@ try {
   // handle's point, half a degree a pixel: 60 px right turns the anterior normal 30 degrees
   // towards the eye (+x, the patient's left); the turned plane is in the URL.
   h = await stillAfter(page, h.seq);
-  c = await page.evaluate(async () => {
-    const { clipCentre, clipPolygon } = await import('/handles3d.js');
-    const scan = (await (await fetch('/api/info')).json()).scan;
-    return clipCentre(clipPolygon(scan, window.dasray.state.clip));
-  });
+  c = await clipHandle(page);
   cAt = await projectWorld(page, c);
   const stillBytes = () => page.evaluate(() => window.dasray.still.blob.arrayBuffer().then((b) => [...new Uint8Array(b)].join()));
   const movedPicture = await stillBytes();
@@ -225,6 +220,18 @@ try {
   h = await stillAfter(page, h.seq);
   check((await stillBytes()) !== movedPicture, 'the picture shows the turned cut');
   await page.screenshot({ path: path.join(opt.out, 'clinical3d-clip-turned.png') });
+  // A drag down turns the side facing the eye down, about the view's right axis: 40 px, 20 degrees.
+  const pr3 = await page.evaluate(() => window.dasray.header.projection);
+  const dotv = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  c = await clipHandle(page);  // the turned plane's handle has moved with its polygon
+  cAt = await projectWorld(page, c);
+  await page.keyboard.down('Shift');
+  await drag(page, cAt.css, [cAt.css[0], cAt.css[1] + 40]);
+  await page.keyboard.up('Shift');
+  const n4 = (await page.evaluate(() => window.dasray.state.clip)).slice(0, 3);
+  const b3 = -dotv(n3, pr3.forward), u3 = dotv(n3, pr3.up), s20 = Math.sin(Math.PI / 9), c20 = Math.cos(Math.PI / 9);
+  check(Math.abs(dotv(n4, pr3.up) - (u3 * c20 - b3 * s20)) < 1e-6 && Math.abs(dotv(n4, pr3.right) - dotv(n3, pr3.right)) < 1e-6,
+    `a 40 px shift-drag down turns the normal 20 degrees about the view's right axis: up component ${dotv(n4, pr3.up).toFixed(3)}`);
   await page.click('#clip-clear');
   await page.uncheck('#edit-clip');
 
