@@ -1,10 +1,15 @@
 // Screenshots of the viewer's 3D tools on the real head CT (issue 19), in headless Chromium
 // (written to --out, never committed):
-//   head-3d-pick.png         2x2 after a ctrl-click on the skull over the left orbit: the crosshair
-//                            on the picked bone point, the slice panes there, planes in 3D
+//   head-3d-pick.png         2x2 after a ctrl-click on the skull over the left orbit (ct-bone, DAS):
+//                            the crosshair where the ray's opacity reaches 0.5, on the frontal
+//                            bone's surface, the slice panes there, planes in 3D
+//   head-3d-pick-soft.png    the same click in the soft-tissue preset's composite (DAS): the
+//                            crosshair where the ray's opacity reaches 0.5, in the skin over the bone
 //   head-crop-handles.png    3D with the crop handles, the +x (patient's left) face dragged to
 //                            the midline: the skull opened on the left
 //   head-clip-plane.png      a clip plane through the crosshair facing the camera, from the left
+//   head-clip-turned.png     that plane shift-dragged 60 px right and 30 px down (turned 30 and 15
+//                            degrees about the view's axes through its handle)
 //   head-gradient-opacity.png the TF editor with a gradient-opacity curve (uniform tissue faded)
 //   head-clinical-preset.png Slicer's CT-Muscle preset from the imported clinical set
 //
@@ -53,6 +58,16 @@ await page.waitForFunction((p) => ['axial', 'coronal', 'sagittal'].every((x) => 
 console.log('pick', JSON.stringify(await page.evaluate(() => ({ pick: window.dasray.pick,
   panes: Object.fromEntries(Object.entries(window.dasray.panes).map(([p, x]) => [p, [x.header.position_mm, x.header.index]])) }))));
 await shot('head-3d-pick');
+await open('az=0&el=0&planes=1&preset=ct-soft&mode=das&sw=400,40');
+await page.evaluate(() => { window.dasray.pick = null; });
+await page.keyboard.down('Control');
+await page.mouse.click(...(await cssOf(aboveLeftOrbit)));
+await page.keyboard.up('Control');
+await page.waitForFunction(() => window.dasray.pick, null, { timeout: 60000 });
+await page.waitForFunction(() => ['axial', 'coronal', 'sagittal'].every((x) => window.dasray.panes[x].inFlight === null), null,
+  { timeout: 60000 });
+console.log('soft pick', JSON.stringify(await page.evaluate(() => window.dasray.pick)));
+await shot('head-3d-pick-soft');
 
 // 2. Crop handles: drag the +x face to the middle.
 await open('layout=3d&az=20&el=10&preset=ct-bone');
@@ -85,6 +100,21 @@ await page.click('#clip-face');
 await still(seq);
 console.log('clip', await page.inputValue('#clip'));
 await shot('head-clip-plane');
+await page.check('#edit-clip');
+const grip = await cssOf(await page.evaluate(async () => {
+  const { clipCentre, clipPolygon } = await import('/handles3d.js');
+  return clipCentre(clipPolygon((await (await fetch('/api/info')).json()).scan, window.dasray.state.clip));
+}));
+seq = await page.evaluate(() => window.dasray.seq);
+await page.keyboard.down('Shift');
+await page.mouse.move(...grip);
+await page.mouse.down();
+await page.mouse.move(grip[0] + 60, grip[1] + 30, { steps: 10 });
+await page.mouse.up();
+await page.keyboard.up('Shift');
+await still(seq);
+console.log('turned clip', await page.inputValue('#clip'));
+await shot('head-clip-turned');
 
 // 4. Gradient opacity: soft tissue preset, uniform regions faded.
 await open('layout=2x2&az=30&el=10&preset=ct-soft&go=0,0;60,1');
