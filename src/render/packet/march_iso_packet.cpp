@@ -1,16 +1,15 @@
 // First-hit isosurfaces in lanes (packet_batch.h, march_iso): each lane steps its own ray on
 // march_iso's lattice (t0 + (k + offset) dt, then t1), with its own macrocell walk, until the
-// value crosses the isovalue; the crossing's refinement (Algorithm 1) and the shading of the
-// hit run per lane in scalar code, once per ray. Written in march_iso's operation order and
+// value crosses the isovalue. A lane that meets a crossing queues its bracket and takes the
+// tile's next ray; at the tile's end the queued crossings are refined (Algorithm 1) and
+// shaded W at a time in lanes too, so the refinement's samples are gathers like the march's
+// rather than one scalar sample after another. Written in march_iso's operation order and
 // compiled with contraction off, so the image, the depth map and the sample counts are
 // march_iso's bit for bit (tests/packet_core_test.cpp).
 #include <cmath>
 
 #include "packet_batch.h"
 #include "../empty_space.h"
-#include "../march.h"
-#include "../shading.h"
-#include "dasray/das.h"
 
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3_DL)
@@ -37,11 +36,22 @@ struct IsoLanes {
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
+// The crossings met but not yet refined: each ray's bracket (ta, fa) .. (tb, fb), at most one
+// a ray, with its path; kMaxLanes of zero padding so the last W-wide load stays inside.
+struct IsoHits {
+  int count = 0;
+  alignas(64) int ray[kMaxRays + kMaxLanes];
+  alignas(64) float ox[kMaxRays + kMaxLanes], oy[kMaxRays + kMaxLanes], oz[kMaxRays + kMaxLanes];
+  alignas(64) float dx[kMaxRays + kMaxLanes], dy[kMaxRays + kMaxLanes], dz[kMaxRays + kMaxLanes];
+  alignas(64) float vx[kMaxRays + kMaxLanes], vy[kMaxRays + kMaxLanes], vz[kMaxRays + kMaxLanes];
+  alignas(64) float ta[kMaxRays + kMaxLanes], fa[kMaxRays + kMaxLanes], tb[kMaxRays + kMaxLanes], fb[kMaxRays + kMaxLanes];
+};
+
 template <class T>
 class IsoControl {
  public:
-  IsoControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, IsoLanes* s)
-      : ctx_(*sc.ctx), grid_(*sc.volume), batch_(batch), out_(out), s_(s) {}
+  IsoControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, IsoLanes* s, IsoHits* hits)
+      : ctx_(*sc.ctx), grid_(*sc.volume), batch_(batch), out_(out), s_(s), hits_(hits) {}
 
   // Brings lane l to a ray with samples left (finishing the rays that ran out, taking the
   // tile's next ones); leaves it without a ray when the tile has none left.
@@ -55,20 +65,17 @@ class IsoControl {
     }
   }
 
-  // The crossing bracketed by the lane's last sample and (t, f): refine_crossing, then the
-  // shaded, opaque hit; the lane's ray is done.
+  // The crossing bracketed by the lane's last sample and (t, f) joins the queue refine_hits
+  // works through; the lane's ray is done.
   void hit(int l, float t, float f) {
     IsoLanes& s = *s_;
-    const IndexRay r = ray(l);
-    const auto field = [&](float x) { return sample_trilinear(grid_, r.at(x)) - ctx_.isovalue; };
-    const Crossing c = bisect_crossing(field, s.t_prev[l], s.f_prev[l], t, f, 0.0f, ctx_.iso_refine_iterations);
-    out_->bisection_iterations += c.iterations;
-    const Vec3f g = ctx_.shading_table ? ctx_.shading_table->trilinear(r.at(c.t)) : Vec3f{};
-    const Rgba lit = shade(ctx_, ctx_.iso_color, g, ShadingRay{{s.vx[l], s.vy[l], s.vz[l]}});
-    const int i = s.ray[l];
-    out_->r[i] = lit.r, out_->g[i] = lit.g, out_->b[i] = lit.b, out_->a[i] = 1.0f;
-    out_->depth_mm[i] = c.t;
-    ++out_->terminated_early;
+    IsoHits& h = *hits_;
+    const int q = h.count++;
+    h.ray[q] = s.ray[l];
+    h.ox[q] = s.ox[l], h.oy[q] = s.oy[l], h.oz[q] = s.oz[l];
+    h.dx[q] = s.dx[l], h.dy[q] = s.dy[l], h.dz[q] = s.dz[l];
+    h.vx[q] = s.vx[l], h.vy[q] = s.vy[l], h.vz[q] = s.vz[l];
+    h.ta[q] = s.t_prev[l], h.fa[q] = s.f_prev[l], h.tb[q] = t, h.fb[q] = f;
     s.ray[l] = -1;
   }
 
@@ -103,8 +110,72 @@ class IsoControl {
   const RayBatch& batch_;
   BatchOut* out_;
   IsoLanes* s_;
+  IsoHits* hits_;
   int next_ = 0;
 };
+
+// refine_crossing for W queued crossings at once: bisect_crossing with epsilon 0 (a lane
+// halves while tb - ta >= 0, at most max_iterations times), then the linear placement in the
+// last bracket, in its operation order; then the hit shaded as march_iso shades it.
+template <class T>
+void RefineHits(const FixedScene& sc, const Grid& grid, IsoHits* hits, BatchOut* out) {
+  const DF df;
+  const DI di;
+  const int W = static_cast<int>(hn::Lanes(df));
+  const RayContext& ctx = *sc.ctx;
+  const Shader shader(ctx);
+  const bool shaded = ctx.shading.enabled;  // then the grid has the shading table (packet_scene_for)
+  IsoHits& h = *hits;
+  for (int q = h.count; q < h.count + W; ++q) {  // padding lanes: a still ray at voxel 0
+    h.ray[q] = -1;
+    h.ox[q] = h.oy[q] = h.oz[q] = h.dx[q] = h.dy[q] = h.dz[q] = h.vx[q] = h.vy[q] = h.vz[q] = 0.0f;
+    h.ta[q] = h.fa[q] = h.tb[q] = h.fb[q] = 0.0f;
+  }
+  const VF zero = hn::Zero(df), half = hn::Set(df, 0.5f), iso = hn::Set(df, ctx.isovalue);
+  alignas(64) float t_l[kMaxLanes], r_l[kMaxLanes], g_l[kMaxLanes], b_l[kMaxLanes];
+  alignas(64) std::int32_t it_l[kMaxLanes];
+  for (int base = 0; base < h.count; base += W) {
+    const VF o[3] = {hn::Load(df, h.ox + base), hn::Load(df, h.oy + base), hn::Load(df, h.oz + base)};
+    const VF d[3] = {hn::Load(df, h.dx + base), hn::Load(df, h.dy + base), hn::Load(df, h.dz + base)};
+    const auto at = [&](VF t) {
+      return grid.locate(hn::Add(o[0], hn::Mul(d[0], t)), hn::Add(o[1], hn::Mul(d[1], t)), hn::Add(o[2], hn::Mul(d[2], t)));
+    };
+    VF ta = hn::Load(df, h.ta + base), fa = hn::Load(df, h.fa + base);
+    VF tb = hn::Load(df, h.tb + base), fb = hn::Load(df, h.fb + base);
+    VI it = hn::Zero(di);
+    for (int i = 0; i < ctx.iso_refine_iterations; ++i) {
+      const MF halving = hn::Ge(hn::Sub(tb, ta), zero);
+      if (hn::AllFalse(df, halving)) break;
+      const VF tm = hn::Mul(half, hn::Add(ta, tb));
+      const VF fm = hn::Sub(grid.value<T>(at(tm)), iso);
+      it = hn::IfThenElse(hn::RebindMask(di, halving), hn::Add(it, hn::Set(di, 1)), it);
+      const MF same = hn::Not(hn::Xor(hn::Lt(fm, zero), hn::Lt(fa, zero)));
+      const MF to_a = hn::And(halving, same), to_b = hn::AndNot(same, halving);
+      ta = hn::IfThenElse(to_a, tm, ta), fa = hn::IfThenElse(to_a, fm, fa);
+      tb = hn::IfThenElse(to_b, tm, tb), fb = hn::IfThenElse(to_b, fm, fb);
+    }
+    const VF denom = hn::Sub(fb, fa);
+    const VF placed = hn::Add(ta, hn::Mul(hn::Sub(tb, ta), hn::Div(hn::Neg(fa), denom)));
+    const VF t = hn::IfThenElse(hn::Ne(denom, zero), placed, hn::Mul(half, hn::Add(ta, tb)));
+    VF r = hn::Set(df, ctx.iso_color.r), g = hn::Set(df, ctx.iso_color.g), b = hn::Set(df, ctx.iso_color.b);
+    if (shaded)
+      shader.shade(grid.gradient(at(t)), hn::Load(df, h.vx + base), hn::Load(df, h.vy + base), hn::Load(df, h.vz + base),
+                   &r, &g, &b);
+    hn::Store(t, df, t_l);
+    hn::Store(r, df, r_l);
+    hn::Store(g, df, g_l);
+    hn::Store(b, df, b_l);
+    hn::Store(it, di, it_l);
+    for (int l = 0; l < W && base + l < h.count; ++l) {
+      const int i = h.ray[base + l];
+      out->r[i] = r_l[l], out->g[i] = g_l[l], out->b[i] = b_l[l], out->a[i] = 1.0f;
+      out->depth_mm[i] = t_l[l];
+      out->bisection_iterations += it_l[l];
+      ++out->terminated_early;
+    }
+  }
+  h.count = 0;
+}
 
 template <class T>
 void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
@@ -113,7 +184,8 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   IsoLanes s{};
-  IsoControl<T> control(sc, batch, out, &s);
+  IsoHits hits;
+  IsoControl<T> control(sc, batch, out, &s, &hits);
   for (int l = 0; l < W; ++l) s.ray[l] = -1;
   for (int i = 0; i < batch.count; ++i) {
     out->r[i] = out->g[i] = out->b[i] = out->a[i] = 0.0f;
@@ -185,6 +257,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
         if (hit_l[l]) control.hit(l, t_l[l], f_l[l]);
     }
   }
+  RefineHits<T>(sc, grid, &hits, out);
 }
 
 void MarchIso(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
