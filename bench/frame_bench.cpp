@@ -16,6 +16,7 @@
 #include <cstdlib>
 
 #include "dasray/io.h"
+#include "dasray/octant_ranges.h"
 #include "dasray/phantom.h"
 #include "dasray/prepared_volume.h"
 #include "dasray/render.h"
@@ -24,7 +25,7 @@ using namespace dasray;
 
 namespace {
 
-// The volume prepared once, with both gradient formats and the macrocells built before any
+// The volume prepared once, with both gradient formats, the macrocells and their octants built before any
 // timed frame, as a viewer keeps them.
 const PreparedVolume& scene() {
   static const PreparedVolume s = [] {
@@ -39,6 +40,7 @@ const PreparedVolume& scene() {
     prepared.gradients(GradientFormat::exact);
     prepared.gradients(GradientFormat::compact);
     prepared.macrocells();
+    prepared.octant_ranges();
     return prepared;
   }();
   return s;

@@ -1,7 +1,7 @@
 #pragma once
 // A volume prepared for rendering, Open VKL's commit model: the voxels plus everything
 // render() derives from them that depends on neither the transfer function nor the view --
-// the gradient table (compact or exact), the macrocell grid, the bounded DAS rule's block
+// the gradient table (compact or exact), the macrocell grid and its octants' ranges (iso), the bounded DAS rule's block
 // bounds (das_bounds.h) and the cubic B-spline's coefficients and their macrocells
 // (bspline.h). It is checked once, when made; each costly part is built the first time a
 // render needs it (once, even under concurrent renders: std::call_once) and kept, so an
@@ -16,6 +16,7 @@
 namespace dasray {
 
 class MacrocellGrid;
+class OctantRanges;
 class DasBoundGrid;
 
 // The parts built on demand, for PreparedVolume::times_built.
@@ -26,8 +27,9 @@ enum class PreparedPart {
   das_bounds,
   bspline_coefficients,
   bspline_macrocells,
+  octant_ranges,
 };
-inline constexpr int kPreparedParts = 6;
+inline constexpr int kPreparedParts = 7;
 
 class PreparedVolume {
  public:
@@ -52,6 +54,7 @@ class PreparedVolume {
   const DasBoundGrid& das_bounds() const;
   const Volume& bspline_coefficients() const;
   const MacrocellGrid& bspline_macrocells() const;  // the coefficients' ranges bound the spline
+  const OctantRanges& octant_ranges() const;         // the macrocells' 4^3 octants (iso skipping)
 
   // How many times `part` has been built for this volume (0 or 1; for tests).
   int times_built(PreparedPart part) const;

@@ -11,6 +11,7 @@
 #include "dasray/das_bounds.h"
 #include "dasray/error.h"
 #include "dasray/macrocell_grid.h"
+#include "dasray/octant_ranges.h"
 
 namespace dasray {
 
@@ -20,6 +21,7 @@ struct PreparedVolume::Parts {
   std::array<std::atomic<int>, kPreparedParts> builds{};
   GradientTable compact, exact;
   MacrocellGrid cells, bspline_cells;
+  OctantRanges octants;
   DasBoundGrid das_bounds;
   Volume bspline;
 };
@@ -111,6 +113,11 @@ const MacrocellGrid& PreparedVolume::bspline_macrocells() const {
   const auto part = std::size_t(PreparedPart::bspline_macrocells);
   return built_once(parts_->once[part], parts_->builds[part], parts_->bspline_cells,
                     [&] { return MacrocellGrid(coefficients); });
+}
+
+const OctantRanges& PreparedVolume::octant_ranges() const {
+  const auto part = std::size_t(PreparedPart::octant_ranges);
+  return built_once(parts_->once[part], parts_->builds[part], parts_->octants, [&] { return OctantRanges(*volume_); });
 }
 
 int PreparedVolume::times_built(PreparedPart part) const {

@@ -64,4 +64,19 @@ std::vector<std::uint8_t> cell_levels(const MacrocellGrid& grid, const CellOccup
   return levels;
 }
 
+std::vector<std::uint8_t> crossing_octants(const OctantRanges& octants, const CellOccupancy& occupancy, float isovalue) {
+  const std::size_t cells = octants.cell_count();
+  std::vector<std::uint8_t> bits(cells + 3, 0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (!occupancy.occupied(c)) continue;
+    std::uint8_t b = 0;
+    for (int o = 0; o < 8; ++o) {
+      const MacrocellGrid::Range r = octants.range(c, o);  // NaN voxels: {-inf, inf}, holds every value
+      if (r.lo <= isovalue && isovalue <= r.hi) b = static_cast<std::uint8_t>(b | (1u << o));
+    }
+    bits[c] = b;
+  }
+  return bits;
+}
+
 }  // namespace dasray

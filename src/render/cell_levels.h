@@ -7,11 +7,17 @@
 #include <vector>
 
 #include "dasray/macrocell_grid.h"
+#include "dasray/octant_ranges.h"
 
 namespace dasray {
 
 // Three zero bytes follow the last cell, as in CellOccupancy: the packet core reads a cell's
 // byte with a 32-bit gather.
 std::vector<std::uint8_t> cell_levels(const MacrocellGrid& grid, const CellOccupancy& occupancy);
+
+// The bytes CellSkipper::octants points at: for each occupied cell, bit o set where octant o's
+// range holds the isovalue (a first-hit crossing can lie only there); 0 for the others. Padded
+// like cell_levels for the packet core's 32-bit gather.
+std::vector<std::uint8_t> crossing_octants(const OctantRanges& octants, const CellOccupancy& occupancy, float isovalue);
 
 }  // namespace dasray

@@ -178,9 +178,10 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
   float t_hit = NAN;
   float cell_end = -INFINITY;
   // Sample positions t0 + (k + offset) dt, and t1 last, so a crossing near the exit is seen.
-  // In a cell whose range excludes T the value keeps one sign, so after the first sample in
-  // it the ray jumps to the first sample past its exit; the crossing, if any, is bracketed
-  // by that sample and the next.
+  // In a cell (or, inside an occupied cell, a 4^3 octant) whose range excludes T the value
+  // keeps one sign, so after the first sample in it the ray jumps to the first sample past its
+  // exit; at steps up to a voxel that sample still lies within the range's one-voxel margin, so
+  // it keeps the sign too and the crossing is bracketed as without the jump.
   for (std::int64_t k = 0; t_prev < t1;) {
     const float t = min_of(t0 + (static_cast<float>(k) + offset) * dt, t1);
     ++k;
@@ -194,7 +195,7 @@ PixelOut march_iso(const Field& field, const RayContext& ctx, const IndexRay& ra
     t_prev = t;
     f_prev = f;
     if (ctx.skipper && t >= cell_end) {
-      const CellVisit cell = visit_interval(ctx.skipper, ray, inverse, t);
+      const CellVisit cell = visit_crossing(ctx.skipper, ray, inverse, t);
       if (cell.empty) {
         const std::int64_t next = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
         k = next > k ? next : k;

@@ -514,6 +514,7 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
   }
   CellOccupancy occupancy;
   std::vector<std::uint8_t> levels;  // the occupancy with its empty blocks (cell_levels.h)
+  std::vector<std::uint8_t> octants;  // iso: each occupied cell's octants that may hold a crossing
   SkipRule rule;
   // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
   // single-process march without skipping places them.
@@ -526,6 +527,12 @@ RenderResult render(const PreparedVolume& prepared, const TransferFunction& tf, 
     const bool reads_radii = params.mode == RenderMode::fixed || params.mode == RenderMode::iso;
     if (reads_radii) levels = cell_levels(cells, occupancy);
     ctx.skipper = make_skipper(cells, reads_radii ? levels.data() : occupancy.data(), *source);
+    // iso walks occupied cells by their 4^3 octants (visit_crossing), whose ranges bound the
+    // voxels, not the cubic spline's coefficients.
+    if (params.mode == RenderMode::iso && !cubic) {
+      octants = crossing_octants(prep.octant_ranges(), occupancy, ctx.isovalue);
+      ctx.skipper.octants = octants.data();
+    }
   }
   std::optional<LabelMarch> label_march;
   if (params.labels) {

@@ -1,4 +1,4 @@
-// The macrocell walk in lanes: empty_space.h's visit_interval, visit_cell and first_sample_at_or_after for
+// The macrocell walk in lanes: empty_space.h's visit_interval, visit_crossing, visit_cell and first_sample_at_or_after for
 // every lane of a packet at once, in their operation order (the lattice arithmetic in double,
 // as there), so the fixed-step packet march jumps to exactly the samples the per-ray path
 // jumps to. Compiled once per Highway target, like packet_ops-inl.h.
@@ -29,7 +29,9 @@ struct LaneCell {
 
 class CellWalk {
  public:
-  explicit CellWalk(const CellSkipper& s) : occupied_(reinterpret_cast<const std::int32_t*>(s.occupied)) {
+  explicit CellWalk(const CellSkipper& s)
+      : occupied_(reinterpret_cast<const std::int32_t*>(s.occupied)),
+        octants_(reinterpret_cast<const std::int32_t*>(s.octants)) {
     const DF df;
     const DI di;
     const int cells[3] = {s.cells_x, s.cells_y, s.cells_z};
@@ -37,6 +39,7 @@ class CellWalk {
     for (int a = 0; a < 3; ++a) {
       max_[a] = hn::Set(df, max[a]);
       last_[a] = hn::Set(di, cells[a] - 1);
+      last_octant_[a] = hn::Set(di, detail::voxel_of(max[a], max[a]) >> detail::kOctantShift);
     }
     cells_x_ = hn::Set(di, s.cells_x);
     cells_y_ = hn::Set(di, s.cells_y);
@@ -56,7 +59,36 @@ class CellWalk {
     const auto empty = hn::Eq(hn::And(byte, hn::Set(di, kCellOccupied)), hn::Zero(di));
     const VI r = hn::IfThenElse(empty, hn::ShiftRight<1>(byte), hn::Set(di, 1));
     VF exit[3];
-    for (int a = 0; a < 3; ++a) exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], r);
+    for (int a = 0; a < 3; ++a) exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], r, kCell);
+    const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
+    return {hn::RebindMask(df, empty), e};
+  }
+
+  // visit_crossing: visit's interval where the lane's cell is empty, else the 4^3 octant holding
+  // its point, empty where the octant's bit (CellSkipper::octants) is clear.
+  HWY_INLINE LaneCell visit_crossing(const VF o[3], const VF d[3], const VF inv[3], VF t) const {
+    if (!octants_) return visit(o, d, inv, t);
+    const DF df;
+    const DI di;
+    VI v[3], c[3], f[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF p = hn::Add(o[a], hn::Mul(d[a], t));
+      v[a] = hn::ConvertTo(di, clamp(p, max_[a]));
+      c[a] = hn::ShiftRight<MacrocellGrid::kCellShift>(v[a]);
+      f[a] = hn::ShiftRight<detail::kOctantShift>(v[a]);
+    }
+    const VI cell = cell_index(c);
+    const VI byte = gather_byte(occupied_, cell);
+    const auto coarse = hn::Eq(hn::And(byte, hn::Set(di, kCellOccupied)), hn::Zero(di));
+    const VI r = hn::IfThenElse(coarse, hn::ShiftRight<1>(byte), hn::Set(di, 1));
+    const VI one = hn::Set(di, 1);
+    const VI octant = hn::Or(hn::And(f[0], one), hn::Or(hn::ShiftLeft<1>(hn::And(f[1], one)), hn::ShiftLeft<2>(hn::And(f[2], one))));
+    const VI bit = hn::And(hn::Shr(gather_byte(octants_, cell), octant), one);
+    const auto empty = hn::Or(coarse, hn::Eq(bit, hn::Zero(di)));
+    VF exit[3];
+    for (int a = 0; a < 3; ++a)
+      exit[a] = hn::IfThenElse(hn::RebindMask(df, coarse), axis_exit(o[a], d[a], inv[a], c[a], last_[a], r, kCell),
+                               axis_exit(o[a], d[a], inv[a], f[a], last_octant_[a], one, kOctant));
     const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
     return {hn::RebindMask(df, empty), e};
   }
@@ -71,7 +103,7 @@ class CellWalk {
     for (int a = 0; a < 3; ++a) {
       const VF p = hn::Add(o[a], hn::Mul(d[a], t));
       c[a] = hn::ShiftRight<MacrocellGrid::kCellShift>(hn::ConvertTo(di, clamp(p, max_[a])));
-      exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], hn::Set(di, 1));
+      exit[a] = axis_exit(o[a], d[a], inv[a], c[a], last_[a], hn::Set(di, 1), kCell);
     }
     const VI byte = hn::And(gather_level(c), hn::Set(di, kCellOccupied));
     const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
@@ -85,17 +117,22 @@ class CellWalk {
     return hn::IfThenElse(hn::Lt(x, hn::Zero(df)), hn::Zero(df), hn::IfThenElse(hn::Gt(x, max), max, x));
   }
   HWY_INLINE static VF min_of(VF a, VF b) { return hn::IfThenElse(hn::Lt(a, b), a, b); }
-  // The byte of cell c (empty_space.h: kCellOccupied or twice the empty radius).
-  HWY_INLINE VI gather_level(const VI c[3]) const {
-    const DI di;
-    const VI cell = hn::Add(c[0], hn::Mul(cells_x_, hn::Add(c[1], hn::Mul(cells_y_, c[2]))));
-    return hn::And(hn::GatherOffset(di, occupied_, cell), hn::Set(di, 0xff));
+  static constexpr float kCell = MacrocellGrid::kCellSize, kOctant = 1 << detail::kOctantShift;  // voxels
+  HWY_INLINE VI cell_index(const VI c[3]) const {
+    return hn::Add(c[0], hn::Mul(cells_x_, hn::Add(c[1], hn::Mul(cells_y_, c[2]))));
   }
-  // detail::axis_exit: the cube of cells c - r + 1 .. c + r - 1.
-  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last, VI r) {
+  // The byte of `cell` in a per-cell byte array (padded for the 32-bit gather).
+  HWY_INLINE static VI gather_byte(const std::int32_t* bytes, VI cell) {
+    const DI di;
+    return hn::And(hn::GatherOffset(di, bytes, cell), hn::Set(di, 0xff));
+  }
+  // The byte of cell c (empty_space.h: kCellOccupied or twice the empty radius).
+  HWY_INLINE VI gather_level(const VI c[3]) const { return gather_byte(occupied_, cell_index(c)); }
+  // detail::axis_exit: the cube of cells c - r + 1 .. c + r - 1, cells of `cell_voxels` a side.
+  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last, VI r, float cell_voxels) {
     const DF df;
     const DI di;
-    const VF size = hn::Set(df, static_cast<float>(MacrocellGrid::kCellSize)), inf = hn::Set(df, INFINITY);
+    const VF size = hn::Set(df, cell_voxels), inf = hn::Set(df, INFINITY);
     const VI hi = hn::Add(c, r), lo = hn::Sub(hn::Add(c, hn::Set(di, 1)), r);  // the planes c + r, c - r + 1
     const VF up = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, hi), size), o), inv);
     const VF down = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, lo), size), o), inv);
@@ -105,8 +142,9 @@ class CellWalk {
   }
 
   const std::int32_t* occupied_;
+  const std::int32_t* octants_;  // nullptr: visit_crossing is visit
   VF max_[3];
-  VI last_[3];
+  VI last_[3], last_octant_[3];
   VI cells_x_, cells_y_;
 };
 

@@ -233,14 +233,15 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(moved, t, t_prev), df, s.t_prev);
     hn::Store(hn::IfThenElse(moved, f, f_prev), df, s.f_prev);
 
-    // A lane that moved and passed its cell's exit looks at the cell it is in now: an empty
-    // one sends it to the first lattice sample past the exit, an occupied one becomes its cell.
+    // A lane that moved and passed its cell's exit looks at the cell (or, in an occupied cell,
+    // the octant) it is in now: an empty one sends it to the first lattice sample past the
+    // exit, an occupied one becomes its cell.
     if (skip) {
       const VF cell_end = hn::Load(df, s.cell_end);
       const MF visit = hn::And(moved, hn::Ge(t, cell_end));
       if (!hn::AllFalse(df, visit)) {
         const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
-        const LaneCell cell = walk.visit(o, d, inv, t);
+        const LaneCell cell = walk.visit_crossing(o, d, inv, t);
         const VI next = lane_first_sample(cell.t_exit, hn::Load(df, s.t0), dt_s, hn::Load(df, s.off), hn::Load(di, s.n));
         const auto jump = hn::RebindMask(di, hn::And(visit, cell.empty));
         k_next = hn::IfThenElse(hn::And(jump, hn::Gt(next, k_next)), next, k_next);
