@@ -175,14 +175,7 @@ TEST(IntervalWalk, PacketCoreMatchesScalarAndSkippingIsExactOnASparseVolume) {
       continue;
     }
     for (int view = 0; view < 12; ++view) {
-      RenderParams p;
-      p.width = p.height = 48;
-      p.camera.azimuth_deg = u(rng) * 360;
-      p.camera.elevation_deg = u(rng) * 160 - 80;
-      p.camera.zoom = 0.8 + u(rng) * 1.5;
-      p.step_voxels = 0.3 + u(rng) * 0.7;
-      p.jitter = view % 2 == 0;
-      p.threads = 2;
+      RenderParams p = test::random_small_view(rng, view);
       const RenderMode modes[] = {RenderMode::fixed, RenderMode::iso, RenderMode::das, RenderMode::das_iso};
       p.mode = modes[view % 4];
       if (p.mode == RenderMode::iso) p.isovalue = 200 + u(rng) * 600;

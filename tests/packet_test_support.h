@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "dasray/render.h"
@@ -18,6 +19,21 @@ struct Restore {
     set_packet_target("auto");
   }
 };
+
+// A random 48 x 48 view of a small volume: any direction, zoom 0.8..2.3, step 0.3..1 voxel,
+// jitter on even views, two threads.
+inline RenderParams random_small_view(std::mt19937& rng, int view) {
+  std::uniform_real_distribution<double> u(0, 1);
+  RenderParams p;
+  p.width = p.height = 48;
+  p.camera.azimuth_deg = u(rng) * 360;
+  p.camera.elevation_deg = u(rng) * 160 - 80;
+  p.camera.zoom = 0.8 + u(rng) * 1.5;
+  p.step_voxels = 0.3 + u(rng) * 0.7;
+  p.jitter = view % 2 == 0;
+  p.threads = 2;
+  return p;
+}
 
 inline void expect_packet_equals_scalar(const RenderResult& packet, const RenderResult& scalar,
                                         const std::string& what) {

@@ -104,7 +104,8 @@ TEST(PreparedVolume, RendersEveryModeBitForBitAsRenderOfTheVolume) {
 
 constexpr PreparedPart kEveryPart[] = {PreparedPart::compact_gradients,    PreparedPart::exact_gradients,
                                        PreparedPart::macrocells,           PreparedPart::das_bounds,
-                                       PreparedPart::bspline_coefficients, PreparedPart::bspline_macrocells};
+                                       PreparedPart::bspline_coefficients, PreparedPart::bspline_macrocells,
+                                       PreparedPart::octant_ranges};
 
 TEST(PreparedVolume, BuildsEachPartOnceAcrossRepeatedRenders) {
   const Volume v = make_phantom("shepp-logan", 24);
@@ -149,6 +150,10 @@ TEST(PreparedVolume, BuildsOnlyWhatARenderNeeds) {
   EXPECT_EQ(prepared.times_built(PreparedPart::macrocells), 1);
   EXPECT_EQ(prepared.times_built(PreparedPart::das_bounds), 0);
   EXPECT_EQ(prepared.times_built(PreparedPart::bspline_coefficients), 0);
+  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 0) << "only iso walks octants";
+  p.mode = RenderMode::iso;
+  render(prepared, make_preset("ct-bone", v), p);
+  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 1);
 }
 
 TEST(PreparedVolume, ShadesFromATableGivenToIt) {
