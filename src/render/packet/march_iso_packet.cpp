@@ -28,11 +28,14 @@ namespace HWY_NAMESPACE {
 
 // One lane's ray: the lattice index k of its next sample, the last sample taken (t_prev,
 // f_prev = value - isovalue) and the exit of the occupied cell it is in. ray < 0: no ray.
+// fresh (all bits set): the lane's next step takes march_iso's first sample, at t0, beside the
+// other lanes' lattice samples rather than as a scalar sample of its own.
 struct IsoLanes {
   alignas(64) int ray[kMaxLanes], k[kMaxLanes], n[kMaxLanes];
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
   alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float t_prev[kMaxLanes], f_prev[kMaxLanes], cell_end[kMaxLanes];
+  alignas(64) int fresh[kMaxLanes];
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
@@ -51,7 +54,7 @@ template <class T>
 class IsoControl {
  public:
   IsoControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, IsoLanes* s, IsoHits* hits)
-      : ctx_(*sc.ctx), grid_(*sc.volume), batch_(batch), out_(out), s_(s), hits_(hits) {}
+      : ctx_(*sc.ctx), batch_(batch), out_(out), s_(s), hits_(hits) {}
 
   // Brings lane l to a ray with samples left (finishing the rays that ran out, taking the
   // tile's next ones); leaves it without a ray when the tile has none left.
@@ -80,10 +83,6 @@ class IsoControl {
   }
 
  private:
-  IndexRay ray(int l) const {
-    const IsoLanes& s = *s_;
-    return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
-  }
   void load(int l, int i) {
     IsoLanes& s = *s_;
     s.ray[l] = i;
@@ -91,9 +90,11 @@ class IsoControl {
     s.n[l] = static_cast<int>(static_cast<std::int64_t>(std::ceil((s.t1[l] - s.t0[l]) / ctx_.step_mm)));
     s.k[l] = 0;
     s.t_prev[l] = s.t0[l];
-    s.f_prev[l] = sample_trilinear(grid_, ray(l).at(s.t0[l])) - ctx_.isovalue;
+    s.f_prev[l] = 0.0f;
     s.cell_end[l] = -INFINITY;
-    ++out_->samples;
+    // A ray with no lattice samples still counts march_iso's first one, which it never reads.
+    s.fresh[l] = s.t0[l] < s.t1[l] ? -1 : 0;
+    if (!s.fresh[l]) ++out_->samples;
   }
   void idle(int l) {
     IsoLanes& s = *s_;
@@ -103,10 +104,10 @@ class IsoControl {
     s.t0[l] = s.t1[l] = s.off[l] = s.t_prev[l] = s.f_prev[l] = 0.0f;
     s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
     s.cell_end[l] = INFINITY;
+    s.fresh[l] = 0;
   }
 
   const RayContext& ctx_;
-  GridView<T> grid_;
   const RayBatch& batch_;
   BatchOut* out_;
   IsoLanes* s_;
@@ -211,13 +212,16 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     out->busy_lane_steps += static_cast<std::int64_t>(busy_count);
 
     // march_iso's next lattice position, min(t0 + (k + offset) dt, t1); a lane whose
-    // position does not pass its last sample only advances k.
-    const VI k = hn::Load(di, s.k);
-    const VF t1 = hn::Load(df, s.t1), t_prev = hn::Load(df, s.t_prev);
-    const VF a = hn::Add(hn::Load(df, s.t0), hn::Mul(hn::Add(hn::ConvertTo(df, k), hn::Load(df, s.off)), dt));
-    const VF t = hn::IfThenElse(hn::Lt(a, t1), a, t1);
-    VI k_next = hn::IfThenElse(busy_i, hn::Add(k, one), k);
-    const MF take = hn::And(busy, hn::Gt(t, t_prev));
+    // position does not pass its last sample only advances k. A fresh lane samples t0 and
+    // keeps k.
+    const VI k = hn::Load(di, s.k), fresh_i = hn::Load(di, s.fresh);
+    const MF fresh = hn::RebindMask(df, hn::Ne(fresh_i, hn::Zero(di)));
+    const VF t0 = hn::Load(df, s.t0), t1 = hn::Load(df, s.t1), t_prev = hn::Load(df, s.t_prev);
+    const VF a = hn::Add(t0, hn::Mul(hn::Add(hn::ConvertTo(df, k), hn::Load(df, s.off)), dt));
+    const VF t = hn::IfThenElse(fresh, t0, hn::IfThenElse(hn::Lt(a, t1), a, t1));
+    VI k_next = hn::IfThenElse(hn::AndNot(hn::RebindMask(di, fresh), busy_i), hn::Add(k, one), k);
+    hn::Store(hn::Zero(di), di, s.fresh);
+    const MF take = hn::And(busy, hn::Or(fresh, hn::Gt(t, t_prev)));
     if (hn::AllFalse(df, take)) {
       hn::Store(k_next, di, s.k);
       continue;
@@ -228,7 +232,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     const VF px = hn::Add(o[0], hn::Mul(d[0], t)), py = hn::Add(o[1], hn::Mul(d[1], t)), pz = hn::Add(o[2], hn::Mul(d[2], t));
     const VF f = hn::Sub(grid.value<T>(grid.locate(px, py, pz)), iso);
     const VF f_prev = hn::Load(df, s.f_prev);
-    const MF crossing = hn::And(take, hn::Xor(hn::Lt(f, zero), hn::Lt(f_prev, zero)));
+    const MF crossing = hn::AndNot(fresh, hn::And(take, hn::Xor(hn::Lt(f, zero), hn::Lt(f_prev, zero))));
     const MF moved = hn::AndNot(crossing, take);
     hn::Store(hn::IfThenElse(moved, t, t_prev), df, s.t_prev);
     hn::Store(hn::IfThenElse(moved, f, f_prev), df, s.f_prev);
@@ -238,7 +242,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     // exit, an occupied one becomes its cell.
     if (skip) {
       const VF cell_end = hn::Load(df, s.cell_end);
-      const MF visit = hn::And(moved, hn::Ge(t, cell_end));
+      const MF visit = hn::AndNot(fresh, hn::And(moved, hn::Ge(t, cell_end)));
       if (!hn::AllFalse(df, visit)) {
         const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
         const LaneCell cell = walk.visit_crossing(o, d, inv, t);
