@@ -75,6 +75,29 @@ void check_bound_holds(const Scene& s) {
   EXPECT_GT(tight, 0) << "the bound is never within 2x of the change: too loose to be useful";
 }
 
+// The bound carried along a ray (advance() from step to step, as the marches use it, with
+// the odd jump past the walk as empty-space skipping makes) holds like a fresh one.
+void check_carried_bound_holds(const Scene& s) {
+  const DasBoundGrid bounds(s.volume);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0, 1);
+  int checked = 0;
+  for (int r = 0; r < 500; ++r) {
+    const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
+    ChangeBound walk(bounds, BoundRay(u));
+    for (float t = 0; t < 60.0f; t += unit(rng) < 0.1f ? 12.0f * unit(rng) : 0.5f + 2.0f * unit(rng)) {
+      walk.advance(along(p, u, t), t);
+      const float h = DasBoundGrid::kReach * unit(rng);
+      walk.reach_of(INFINITY, h);
+      const float bound = walk.change_within(h);
+      const float change = std::fabs(value_at(s.volume, along(p, u, t + h)) - value_at(s.volume, along(p, u, t)));
+      ASSERT_LE(change, bound * 1.0001f + 1e-4f) << "ray " << r << " at t " << t << " h " << h;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000);
+}
+
 // Walks random rays with the bounded rule (values and bounds as the march reads them) and
 // compares its steps with a fine fixed-step crossing search (0.01 voxel).
 void check_no_crossing_skipped(const Scene& s, bool composite, float d2) {
@@ -88,8 +111,9 @@ void check_no_crossing_skipped(const Scene& s, bool composite, float d2) {
     const Vec3f p = random_point(rng, s.volume), u = random_direction(rng);
     const float length = 40;
     float t = 0, v = value_at(s.volume, p);
+    ChangeBound walk(bounds, BoundRay(u));  // one walk a ray, as the marches carry it
     while (t < length) {
-      ChangeBound walk(bounds, along(p, u, t), BoundRay(u));
+      walk.advance(along(p, u, t), t);
       const BoundedStepInput in{v, T, &walk, 1.0f, d1, d2, 0.02f, composite};
       const float h = bounded_das_step(in, sigma);
       const float tn = std::min(t + h, length);
@@ -213,9 +237,16 @@ Scene cranium_scene(const std::filesystem::path& dir) {
 
 TEST(DasBounds, BoundHoldsOnThePhantom) { check_bound_holds(phantom_scene()); }
 
+TEST(DasBounds, CarriedBoundHoldsOnThePhantom) { check_carried_bound_holds(phantom_scene()); }
+
 TEST(DasBounds, BoundHoldsOnARealScan) {
   DASRAY_REQUIRE_SHARED_DATA(dir);
   check_bound_holds(cranium_scene(dir));
+}
+
+TEST(DasBounds, CarriedBoundHoldsOnARealScan) {
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  check_carried_bound_holds(cranium_scene(dir));
 }
 
 TEST(DasBoundedRule, ShortcutTakesTheWalkedStepOnThePhantom) { check_shortcut_exact(phantom_scene()); }

@@ -77,47 +77,85 @@ struct BoundRay {
   }
 };
 
-// I(s), the most the value can change along a ray within s voxels of path from p: the sum
-// over the blocks the ray crosses (DasBoundGrid) of each block's rate along the ray times the
-// length inside it, so |g(s) - g(0)| <= I(s). Walked lazily, one block piece at a time, up to
-// kMaxPieces pieces (enough for DasBoundGrid::kReach).
+// I(s), the most the value can change along a ray within s voxels of path from its current
+// point: the sum over the blocks the ray crosses (DasBoundGrid) of each block's rate along the
+// ray times the length inside it, so |g(s) - g(0)| <= I(s). Walked lazily, one block piece at
+// a time, up to kMaxPieces pieces ahead (enough for DasBoundGrid::kReach).
+//
+// One object serves a whole ray (advance() moves it to the next step's start): the pieces a
+// step walked and did not pass stay for the next step, whose reach overlaps it, so each block
+// face along the ray is found and each block's bound read once a ray, not once a step (the
+// walk was the largest part of a bounded step's cost). Positions are voxels of path, sigma =
+// t / voxel; the faces are kept as exact block coordinates and converted from the point the
+// walk started at, so their rounding does not grow along the ray.
 class ChangeBound {
  public:
   static constexpr int kMaxPieces = 20;
 
-  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : grid_(&grid), p_(p), ray_(ray) {}
+  ChangeBound() = default;
+  ChangeBound(const DasBoundGrid& grid, const BoundRay& ray) : grid_(&grid), ray_(ray) {}
+  // A bound from p alone (path position 0): the one-step form the tests use.
+  ChangeBound(const DasBoundGrid& grid, Vec3f p, const BoundRay& ray) : ChangeBound(grid, ray) { advance(p, 0.0f); }
 
-  // The first s <= reach at which I(s) may reach `change` (reach when it never does).
+  // The next step starts at path position sigma (never behind the last one), index-space point p.
+  void advance(Vec3f p, float sigma) {
+    int drop = 0;
+    while (drop < n_ && end_[drop] <= sigma) ++drop;
+    if (drop == n_) {
+      // Nothing walked ahead (a new ray, or a jump past the walk): start afresh from p.
+      n_ = 0;
+      started_ = false;
+      base_p_ = p, base_ = walked_ = sigma;
+    } else if (drop > 0) {
+      n_ -= drop;
+      for (int k = 0; k < n_; ++k) end_[k] = end_[k + drop], rate_[k] = rate_[k + drop];
+    }
+    at_ = sigma;
+  }
+
+  // The first s <= reach at which I(s) may reach `change` (reach when it never does). Sums
+  // the pieces from the current point only as far as the answer needs, walking new ones
+  // when the carried ones run out.
   float reach_of(float change, float reach) {
     if (!started_) start();
-    while (walked_ < reach && total_ < change && n_ < kMaxPieces) walk();
+    const float limit = at_ + reach;
     float start = 0, before = 0;
-    for (int k = 0; k < n_; ++k) {
-      if (cum_[k] >= change) {
+    for (int k = 0;; ++k) {
+      if (k == n_) {
+        if (!(walked_ < limit && before < change && n_ < kMaxPieces)) break;
+        walk();
+      }
+      const float end = end_[k] - at_;
+      float total = before + rate_[k] * (end - start);
+      if (std::isnan(total)) total = INFINITY;
+      cum_[k] = total;
+      if (total >= change) {
         const float s = change > before && rate_[k] > 0.0f ? start + (change - before) / rate_[k] : start;
         return s < reach ? (s > start ? s : start) : reach;
       }
-      start = end_[k], before = cum_[k];
+      if (end >= reach) return reach;
+      start = end, before = total;
     }
-    return walked_ < reach ? walked_ : reach;
+    const float walked = walked_ - at_;
+    return walked < reach ? walked : reach;
   }
-  // I(s) for s at most reach_of's result.
+  // I(s) for s at most reach_of's result (after that call, from the same point).
   float change_within(float s) const {
     float start = 0, before = 0;
     for (int k = 0; k < n_; ++k) {
-      if (s <= end_[k]) return before + rate_[k] * (s - start);
-      start = end_[k], before = cum_[k];
+      const float end = end_[k] - at_;
+      if (s <= end) return before + rate_[k] * (s - start);
+      start = end, before = cum_[k];
     }
     return INFINITY;
   }
 
  private:
-  // The first block face along each axis, on the first walk (many steps never walk).
+  // The first block face along each axis from the walk's start (many steps never walk).
   void start() {
     started_ = true;
     const BoundRay& ray = ray_;
-    const Vec3f p = p_;
-    const float c[3] = {p.x, p.y, p.z}, d[3] = {ray.u.x, ray.u.y, ray.u.z};
+    const float c[3] = {base_p_.x, base_p_.y, base_p_.z}, d[3] = {ray.u.x, ray.u.y, ray.u.z};
     constexpr float size = float(DasBoundGrid::kBlock);
     for (int a = 0; a < 3; ++a) {
       if (!(ray.stride[a] < INFINITY)) {
@@ -127,35 +165,41 @@ class ChangeBound {
       // The block face the ray meets first: above c moving up; below it (the one under c
       // when c lies on a face) moving down.
       const float b = std::floor(c[a] / size);
-      const float edge = d[a] > 0.0f ? (b + 1.0f) * size : (c[a] == b * size ? b - 1.0f : b) * size;
-      next_[a] = (edge - c[a]) * ray.inv[a];
+      edge_[a] = d[a] > 0.0f ? (b + 1.0f) * size : (c[a] == b * size ? b - 1.0f : b) * size;
+      next_[a] = face(a);
     }
+  }
+  float face(int a) const {
+    const float c = a == 0 ? base_p_.x : (a == 1 ? base_p_.y : base_p_.z);
+    return base_ + (edge_[a] - c) * ray_.inv[a];
   }
 
   // The next piece: up to the nearest block face, with the rate of the block at its middle.
   void walk() {
     const float s_end = min_of(next_[0], min_of(next_[1], next_[2]));
-    const float mid = 0.5f * (walked_ + (s_end < INFINITY ? s_end : walked_ + 1.0f));
+    const float mid = 0.5f * (walked_ + (s_end < INFINITY ? s_end : walked_ + 1.0f)) - base_;
     const Vec3f& u = ray_.u;
-    const Vec3f d = grid_->at({p_.x + u.x * mid, p_.y + u.y * mid, p_.z + u.z * mid});
+    const Vec3f d = grid_->at({base_p_.x + u.x * mid, base_p_.y + u.y * mid, base_p_.z + u.z * mid});
     const float rate = d.x * ray_.abs_u.x + d.y * ray_.abs_u.y + d.z * ray_.abs_u.z;
-    total_ = total_ + rate * (s_end - walked_);
     rate_[n_] = std::isnan(rate) ? INFINITY : rate;
-    if (std::isnan(total_)) total_ = INFINITY;
-    cum_[n_] = total_;
     end_[n_] = s_end;
     ++n_;
     walked_ = s_end;
+    constexpr float size = float(DasBoundGrid::kBlock);
+    const float dir[3] = {u.x, u.y, u.z};
     for (int a = 0; a < 3; ++a)
-      if (next_[a] <= s_end) next_[a] += ray_.stride[a];
+      if (next_[a] <= s_end && ray_.stride[a] < INFINITY) {
+        edge_[a] += dir[a] > 0.0f ? size : -size;
+        next_[a] = face(a);
+      }
   }
 
-  const DasBoundGrid* grid_;
-  Vec3f p_;
+  const DasBoundGrid* grid_ = nullptr;
   BoundRay ray_;
   bool started_ = false;
-  float next_[3];
-  float walked_ = 0, total_ = 0;
+  Vec3f base_p_{0, 0, 0};  // where the walk started, at path position base_
+  float base_ = 0, at_ = 0, walked_ = 0;
+  float edge_[3] = {0, 0, 0}, next_[3] = {INFINITY, INFINITY, INFINITY};
   int n_ = 0;
   float end_[kMaxPieces], cum_[kMaxPieces], rate_[kMaxPieces];
 };

@@ -38,6 +38,7 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
   // The index-space displacement per voxel of path: turns the block bounds into value per
   // voxel of path along this ray.
   const BoundRay bound_ray({ray.direction.x * vox, ray.direction.y * vox, ray.direction.z * vox});
+  ChangeBound change(bounds, bound_ray);  // the block walk, carried from step to step
   const auto f = [&](float t) { return field.value(ray.at(t)) - T; };
   const RayInverse inverse(ray);
   float cell_end = -INFINITY;
@@ -78,7 +79,7 @@ PixelOut march_das_bounded(const Field& field, const RayContext& ctx, const Inde
     };
     while (m < kChunk && t < t1 && !done) {
       const float run_end = skip_empty(t);
-      ChangeBound change(bounds, ray.at(t), bound_ray);
+      change.advance(ray.at(t), t / vox);
       const BoundedStepInput in{v, T, &change, transmittance, d1, d2, ctx.das_tolerance, !first_hit_only};
       const float step = bounded_das_step(in, *ctx.sigma_range) * vox;
       // Past an empty run the bound of its start no longer speaks for the chord, so the step

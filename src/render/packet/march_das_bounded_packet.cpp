@@ -44,6 +44,7 @@ struct BoundedLanes {
   alignas(64) float r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes];
   RayInverse inverse[kMaxLanes];
   BoundRay bound_ray[kMaxLanes];
+  ChangeBound change[kMaxLanes];
 };
 
 // A piece a lane draws in SIMD: its opacity, unshaded colour and shading position (t, mm).
@@ -80,8 +81,8 @@ class BoundedControl {
     }
     const float t = s.t[l];
     const float run_end = skip_empty(l, t);
-    ChangeBound change(bounds_, ray(l).at(t), s.bound_ray[l]);
-    const BoundedStepInput in{s.v[l], ctx_.isovalue, &change, s.transmittance[l], d1_, d2_, ctx_.das_tolerance,
+    s.change[l].advance(ray(l).at(t), t / vox_);
+    const BoundedStepInput in{s.v[l], ctx_.isovalue, &s.change[l], s.transmittance[l], d1_, d2_, ctx_.das_tolerance,
                               !sc_.first_hit};
     const float step = bounded_das_step(in, sigma_) * vox_;
     s.tn[l] = min_of(run_end > t + step ? run_end : t + step, s.t1[l]);
@@ -175,6 +176,7 @@ class BoundedControl {
     take_ray_path(batch_, i, l, s_);
     s.inverse[l] = RayInverse(ray(l));
     s.bound_ray[l] = BoundRay({s.dx[l] * vox_, s.dy[l] * vox_, s.dz[l] * vox_});
+    s.change[l] = ChangeBound(bounds_, s.bound_ray[l]);
     s.done[l] = s.opaque[l] = 0;
     s.cell_end[l] = -INFINITY;
     s.tau[l] = s.r[l] = s.g[l] = s.b[l] = s.a[l] = 0.0f;
