@@ -53,7 +53,69 @@ Fine sub_step(const TfTable& table, float vf, float vb, double length, int steps
   return out;
 }
 
+// The segment in double from the exact prefix integral (the arithmetic before the float
+// table): what the float pair table is checked against.
+SegmentClass double_segment(const TfTable& table, float vf, float vb) {
+  const std::uint32_t jf = table.index(vf), jb = table.index(vb);
+  if (jf == jb) return table.entries[jf];
+  const auto integrals = [&](double x, double out[4]) {
+    const std::size_t n = table.entries.size();
+    const double u = x + 0.5;
+    const std::size_t j = u < 0 ? 0 : (u >= double(n) ? n - 1 : std::size_t(u));
+    double p[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < j; ++i) {
+      const Rgba& e = table.entries[i];
+      p[0] += double(e.a * e.r), p[1] += double(e.a * e.g), p[2] += double(e.a * e.b), p[3] += double(e.a);
+    }
+    const Rgba& e = table.entries[j];
+    const double rest = u - double(j);
+    out[0] = p[0] + double(e.a * e.r) * rest, out[1] = p[1] + double(e.a * e.g) * rest;
+    out[2] = p[2] + double(e.a * e.b) * rest, out[3] = p[3] + double(e.a) * rest;
+  };
+  const double xf = double((vf - table.value_lo) * table.scale), xb = double((vb - table.value_lo) * table.scale);
+  double a[4], b[4];
+  integrals(xf, a);
+  integrals(xb, b);
+  const double ds = b[3] - a[3];
+  SegmentClass c;
+  c.a = float(ds / (xb - xf));
+  if (!(c.a > 0.0f)) return {0, 0, 0, 0};
+  c.r = float((b[0] - a[0]) / ds), c.g = float((b[1] - a[1]) / ds), c.b = float((b[2] - a[2]) / ds);
+  return c;
+}
+
 }  // namespace
+
+// The float pair table gives the double integral's segment to a few float ulps: its mean
+// extinction within 1e-5 relative (to it or the larger end entry's sigma, for near-empty chords),
+// its colour within 1e-5.
+TEST(Preintegration, FloatTableMatchesTheDoubleIntegral) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> value(-50, 1050), unit(0, 1);
+  double worst_a = 0, worst_c = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const TfTable table = TfTable::build(random_tf(rng), 0, 1000);
+    const PreintegrationTable pre(table);
+    float sigma_max = 0;
+    for (const Rgba& e : table.entries) sigma_max = std::max(sigma_max, e.a);
+    for (int i = 0; i < 200; ++i) {
+      const float vf = value(rng);
+      // Long chords and chords across one entry edge (the cancellation-prone case).
+      const float vb = unit(rng) < 0.5f ? value(rng) : vf + (unit(rng) - 0.5f) * 0.6f;
+      const SegmentClass f = pre.segment(vf, vb), d = double_segment(table, vf, vb);
+      const double scale = std::max({double(d.a), double(table.lookup(vf).a), double(table.lookup(vb).a), 1e-3 * sigma_max, 1e-30});
+      const double ea = std::fabs(double(f.a) - double(d.a)) / scale;
+      ASSERT_LE(ea, 1e-5) << vf << " -> " << vb << ": " << f.a << " vs " << d.a;
+      worst_a = std::max(worst_a, ea);
+      if (d.a > 1e-3f * sigma_max) {
+        const double ec = std::max({std::fabs(f.r - d.r), std::fabs(f.g - d.g), std::fabs(f.b - d.b)});
+        ASSERT_LE(ec, 1e-5) << vf << " -> " << vb;
+        worst_c = std::max(worst_c, ec);
+      }
+    }
+  }
+  std::printf("float table vs double: worst mean-sigma difference %.2e (relative), colour %.2e\n", worst_a, worst_c);
+}
 
 TEST(Preintegration, LinearSegmentMatchesTenThousandSubSteps) {
   std::mt19937 rng(13);

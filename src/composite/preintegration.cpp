@@ -6,51 +6,20 @@ namespace dasray {
 
 PreintegrationTable::PreintegrationTable(const TfTable& table) : table_(&table) {
   const std::size_t n = table.entries.size();
-  prefix_.assign(4 * (n + 1), 0.0);
+  lanes_.assign(kStride * n, 0.0f);
+  double prefix[4] = {0, 0, 0, 0};  // up to the lower edge of entry j, summed in double
   for (std::size_t j = 0; j < n; ++j) {
     const Rgba& e = table.entries[j];
-    const double s = e.a;
-    prefix_[4 * (j + 1) + 0] = prefix_[4 * j + 0] + s * e.r;
-    prefix_[4 * (j + 1) + 1] = prefix_[4 * j + 1] + s * e.g;
-    prefix_[4 * (j + 1) + 2] = prefix_[4 * j + 2] + s * e.b;
-    prefix_[4 * (j + 1) + 3] = prefix_[4 * j + 3] + s;
+    const float weighted[4] = {e.a * e.r, e.a * e.g, e.a * e.b, e.a};
+    float* out = &lanes_[kStride * j];
+    for (int c = 0; c < 4; ++c) {
+      const float hi = float(prefix[c]);
+      out[c] = hi;
+      out[4 + c] = float(prefix[c] - double(hi));
+      out[8 + c] = weighted[c];
+      prefix[c] += double(weighted[c]);
+    }
   }
-}
-
-void PreintegrationTable::integrals(double x, double out[4]) const {
-  const std::size_t n = table_->entries.size();
-  // Entry j covers [j - 1/2, j + 1/2); the end entries extend to infinity (index() clamps).
-  double u = x + 0.5;  // coordinate from the first edge
-  std::size_t j;
-  if (u < 0) j = 0;
-  else if (u >= double(n)) j = n - 1;
-  else j = static_cast<std::size_t>(u);
-  const Rgba& e = table_->entries[j];
-  const double s = e.a, rest = u - double(j);
-  out[0] = prefix_[4 * j + 0] + s * e.r * rest;
-  out[1] = prefix_[4 * j + 1] + s * e.g * rest;
-  out[2] = prefix_[4 * j + 2] + s * e.b * rest;
-  out[3] = prefix_[4 * j + 3] + s * rest;
-}
-
-SegmentClass PreintegrationTable::segment(float vf, float vb) const {
-  const std::uint32_t jf = table_->index(vf), jb = table_->index(vb);
-  // One entry along the whole chord: that entry, exactly (the constant-segment case).
-  if (jf == jb) return table_->entries[jf];
-  const double xf = double((vf - table_->value_lo) * table_->scale);
-  const double xb = double((vb - table_->value_lo) * table_->scale);
-  double a[4], b[4];
-  integrals(xf, a);
-  integrals(xb, b);
-  const double dx = xb - xf;
-  const double dsigma = b[3] - a[3];
-  SegmentClass c;
-  c.a = float(dsigma / dx);
-  if (!(c.a > 0.0f)) return {0, 0, 0, 0};
-  c.r = float((b[0] - a[0]) / dsigma);
-  c.g = float((b[1] - a[1]) / dsigma);
-  c.b = float((b[2] - a[2]) / dsigma);
-  return c;
 }
 
 double segment_colour_error_weight(double tau) {

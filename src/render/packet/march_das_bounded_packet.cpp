@@ -6,10 +6,12 @@
 //
 // Per lane in scalar code (the same functions the scalar march calls): entering, the macrocell
 // walk, the step rule (one block-bound read and the extinction-range queries), classifying a
-// piece (a pre-integration lookup or a table entry), its optical depth and the transmittance,
+// piece (a table entry), its optical depth and the transmittance,
 // finishing and taking the next ray, and the rare steps that bracket a crossing (Algorithm 1
 // and the two pieces it splits the step into). In SIMD: the next position, its value (four
-// pair gathers), and the drawing of the pieces (gradient-table gathers, Blinn-Phong, "over").
+// pair gathers), a plain piece's pre-integrated class (preintegration_lanes-inl.h: gathers
+// from the float pair table), and the drawing of the pieces (gradient-table gathers,
+// Blinn-Phong, "over").
 #include <cmath>
 
 #include "march_das_bounded_packet.h"
@@ -30,6 +32,7 @@
 #include <hwy/highway.h>
 
 #include "render/packet/packet_ops-inl.h"
+#include "render/packet/preintegration_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
@@ -110,13 +113,13 @@ class BoundedControl {
     if (!s.done[l] && add_piece(l, c.t, tn, pre_ ? iso : vn, vn, &alpha, &cls)) draw_now(l, cls, alpha, c.t);
   }
 
-  // The piece [t, tn] of a lane that does not cross: classified and counted here, drawn by
-  // the caller in SIMD from `d`.
-  void plain(int l, float tn, float vn, DrawLanes* d) {
+  // The piece [t, tn] of a lane that does not cross: counted here, drawn by the caller in
+  // SIMD from `d`; `known`: its pre-integrated class, classified in lanes (null: classify here).
+  void plain(int l, float tn, float vn, const SegmentClass* known, DrawLanes* d) {
     const BoundedLanes& s = *s_;
     float alpha;
     SegmentClass cls;
-    d->draw[l] = add_piece(l, s.t[l], tn, s.v[l], vn, &alpha, &cls) ? -1 : 0;
+    d->draw[l] = add_piece(l, s.t[l], tn, s.v[l], vn, &alpha, &cls, known) ? -1 : 0;
     if (!d->draw[l]) return;
     d->alpha[l] = alpha;
     d->cr[l] = cls.r, d->cg[l] = cls.g, d->cb[l] = cls.b;
@@ -150,10 +153,11 @@ class BoundedControl {
   }
 
   // march_das_bounded's add_piece for lane l: false when the piece is transparent or empty.
-  bool add_piece(int l, float ta, float tb, float va, float vb, float* alpha, SegmentClass* cls) {
+  bool add_piece(int l, float ta, float tb, float va, float vb, float* alpha, SegmentClass* cls,
+                 const SegmentClass* known = nullptr) {
     BoundedLanes& s = *s_;
     const TfTable& table = *ctx_.table;
-    const SegmentClass c = pre_ ? pre_->segment(va, vb) : table.entries[table.index(va)];
+    const SegmentClass c = known ? *known : pre_ ? pre_->segment(va, vb) : table.entries[table.index(va)];
     if (!(c.a > 0.0f) || !(tb > ta)) return false;
     const float pass = std::exp(-c.a * (tb - ta) / vox_);
     s.tau[l] += c.a * (tb - ta);
@@ -232,6 +236,9 @@ void MarchDasBoundedT(const FixedScene& sc, const RayBatch& batch, BatchOut* out
   const Grid grid(sc);
   const Shader shader(*sc.ctx);
   alignas(64) float vn_l[kMaxLanes];
+  // The pre-integrated class of every lane's piece [t, tn], for the lanes that do not cross.
+  alignas(64) float seg_r[kMaxLanes], seg_g[kMaxLanes], seg_b[kMaxLanes], seg_a[kMaxLanes];
+  const PreintegrationTable* pre = sc.first_hit ? nullptr : sc.ctx->preintegration;
 
   for (;;) {
     // Scalar control: every lane's step rule, and the lanes that finish or start.
@@ -251,8 +258,14 @@ void MarchDasBoundedT(const FixedScene& sc, const RayBatch& batch, BatchOut* out
                                         hn::Add(oz, hn::Mul(dz, tn)))),
               df, vn_l);
 
+    if (pre) {
+      const SegmentLanes seg = segment_lanes(*pre, hn::Load(df, s.v), hn::Load(df, vn_l));
+      hn::Store(seg.r, df, seg_r), hn::Store(seg.g, df, seg_g), hn::Store(seg.b, df, seg_b);
+      hn::Store(seg.a, df, seg_a);
+    }
+
     // Each lane's piece: a crossing is refined and drawn in scalar code, a plain piece is
-    // classified there and drawn below.
+    // counted there and drawn below.
     bool any_draw = false;
     for (int l = 0; l < W; ++l) {
       d.draw[l] = 0;
@@ -260,7 +273,8 @@ void MarchDasBoundedT(const FixedScene& sc, const RayBatch& batch, BatchOut* out
       if ((s.v[l] < iso) != (vn_l[l] < iso)) {
         control.cross(l, s.tn[l], vn_l[l]);
       } else if (!sc.first_hit) {
-        control.plain(l, s.tn[l], vn_l[l], &d);
+        const SegmentClass known{seg_r[l], seg_g[l], seg_b[l], seg_a[l]};
+        control.plain(l, s.tn[l], vn_l[l], pre ? &known : nullptr, &d);
         any_draw |= d.draw[l] != 0;
       }
       s.t[l] = s.tn[l];
