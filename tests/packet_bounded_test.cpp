@@ -139,7 +139,52 @@ TEST(PacketBounded, RealScanMatchesScalarAndIsThreadCountIndependent) {
   expect_same_as_scalar(v, tf, p, "head CT, das-iso");
 }
 
-TEST(PacketBounded, PreintegratedFixedStepStaysScalar) {
+// Pre-integrated fixed steps (march_fixed_preint_packet.cpp) against march_fixed_preintegrated.
+void compare_random_fixed_preint_views(const char* target, int expected_lanes) {
+  Restore restore;
+  if (!set_packet_target(target)) GTEST_SKIP() << target << " is not available on this CPU: skipping";
+  ASSERT_EQ(packet_core_lanes(), expected_lanes);
+  std::mt19937 rng(230 + expected_lanes);
+  int compared = 0;
+  for (ScalarType type : {ScalarType::int16, ScalarType::uint16, ScalarType::uint8}) {
+    const Volume v = two_balls(type, {39, 31, 27}, 9u + unsigned(type));
+    const float lo = type == ScalarType::int16 ? -1000 : 0, top = type == ScalarType::uint8 ? 310 : 3100;
+    const TransferFunction tf({{lo + top * 0.15f, {0.8f, 0.5f, 0.4f, 0.0f}},
+                               {lo + top * 0.3f, {0.9f, 0.7f, 0.5f, 0.15f}},
+                               {lo + top * 0.6f, {1, 0.95f, 0.9f, 0.6f}}});
+    for (int view = 0; view < 12; ++view) {
+      RenderParams p = random_bounded_params(rng, v);
+      p.mode = RenderMode::fixed;
+      p.preintegrate = true;
+      p.step_voxels = 0.3 + 0.9 * std::uniform_real_distribution<double>(0, 1)(rng);
+      compared += expect_same_as_scalar(v, tf, p, std::string(target) + " fixed preint view " + std::to_string(view));
+    }
+  }
+  EXPECT_GE(compared, 24);
+}
+
+TEST(PacketFixedPreint, Avx2MatchesScalarOnRandomViews) { compare_random_fixed_preint_views("avx2", 8); }
+TEST(PacketFixedPreint, Avx512MatchesScalarOnRandomViews) { compare_random_fixed_preint_views("avx512", 16); }
+
+TEST(PacketFixedPreint, RealScanMatchesScalar) {
+  Restore restore;
+  if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
+  DASRAY_REQUIRE_SHARED_DATA(dir);
+  const Volume v = read_volume(dir / "ct_chest_lidc2" / "LIDC2.mha");
+  const TransferFunction tf = make_preset("gray", v);
+  RenderParams p;
+  p.width = p.height = 96;
+  p.camera.azimuth_deg = 20, p.camera.elevation_deg = 10;
+  p.mode = RenderMode::fixed;
+  p.preintegrate = true;
+  expect_same_as_scalar(v, tf, p, "chest CT, fixed pre-integrated");
+  p.empty_space_skipping = false;
+  expect_same_as_scalar(v, tf, p, "chest CT, fixed pre-integrated, no skipping");
+}
+
+// Which pre-integrated renders run in lanes: fixed steps and the bounded rule; the paper's
+// rule and central-difference shading stay scalar.
+TEST(PacketBounded, PreintegratedRendersInLanesWhereTheyCan) {
   Restore restore;
   if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
   const Volume v = make_shepp_logan(48);
@@ -147,8 +192,9 @@ TEST(PacketBounded, PreintegratedFixedStepStaysScalar) {
   RenderParams p;
   p.width = p.height = 32;
   p.preintegrate = true;
-  EXPECT_EQ(render(v, tf, p).stats.packet_lane_steps, 0);
+  EXPECT_GT(render(v, tf, p).stats.packet_lane_steps, 0);
   p.mode = RenderMode::das;
+  EXPECT_EQ(render(v, tf, p).stats.packet_lane_steps, 0);
   p.das.rule = DasRule::bounded;
   EXPECT_GT(render(v, tf, p).stats.packet_lane_steps, 0);
   p.shade_from_table = false;  // shading by central differences of the field: scalar

@@ -23,6 +23,7 @@
 #include "march_das.h"
 #include "march_das_bounded.h"
 #include "packet/march_das_bounded_packet.h"
+#include "packet/march_fixed_preint_packet.h"
 #include "march_preintegrated.h"
 #include "das_bounded_rule.h"
 #include "dasray/das_bounds.h"
@@ -198,10 +199,10 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     if (!g_packet_core.load() || !packet::fixed_available() || !fits) return false;
     // Bricks of a sort-last render and gradient-magnitude opacity have their own scalar loops.
     if (p.brick || ctx.gradient_opacity || ctx.labels) return false;
-    // The bounded DAS rule has its own march in lanes (with or without pre-integration);
-    // pre-integrated fixed steps run on the scalar path.
+    // The bounded DAS rule and pre-integrated fixed steps have their own marches in lanes;
+    // the paper's rule with pre-integration runs on the scalar path.
     const bool bounded = ctx.das_bounds != nullptr;
-    if (ctx.preintegration && !bounded) return false;
+    if (ctx.preintegration && !bounded && p.mode != RenderMode::fixed) return false;
     const bool mip = p.mode == RenderMode::mip, das = is_das(p.mode);
     const bool table_shading = !ctx.shading.enabled || ctx.shading_table != nullptr;
     if (!mip && !table_shading) return false;
@@ -276,6 +277,7 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
     packet::BatchOut out;
     if (ctx.das_bounds) packet::march_das_bounded(scene, batch, &out);
     else if (is_das(p.mode)) packet::march_das(scene, batch, &out);
+    else if (ctx.preintegration) packet::march_fixed_preintegrated(scene, batch, &out);
     else if (p.mode == RenderMode::iso) packet::march_iso(scene, batch, &out);
     else packet::march(scene, batch, &out);
     for (int i = 0; i < batch.count; ++i) {

@@ -32,6 +32,7 @@
 #include <hwy/highway.h>
 
 #include "render/packet/packet_ops-inl.h"
+#include "render/packet/piece_draw-inl.h"
 #include "render/packet/preintegration_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -48,12 +49,6 @@ struct BoundedLanes {
   RayInverse inverse[kMaxLanes];
   BoundRay bound_ray[kMaxLanes];
   ChangeBound change[kMaxLanes];
-};
-
-// A piece a lane draws in SIMD: its opacity, unshaded colour and shading position (t, mm).
-struct DrawLanes {
-  alignas(64) std::int32_t draw[kMaxLanes];
-  alignas(64) float alpha[kMaxLanes], cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], at[kMaxLanes];
 };
 
 template <class T>
@@ -273,23 +268,19 @@ void MarchDasBoundedT(const FixedScene& sc, const RayBatch& batch, BatchOut* out
       if ((s.v[l] < iso) != (vn_l[l] < iso)) {
         control.cross(l, s.tn[l], vn_l[l]);
       } else if (!sc.first_hit) {
-        const SegmentClass known{seg_r[l], seg_g[l], seg_b[l], seg_a[l]};
-        control.plain(l, s.tn[l], vn_l[l], pre ? &known : nullptr, &d);
+        if (pre) {
+          const SegmentClass known{seg_r[l], seg_g[l], seg_b[l], seg_a[l]};
+          control.plain(l, s.tn[l], vn_l[l], &known, &d);
+        } else {
+          control.plain(l, s.tn[l], vn_l[l], nullptr, &d);
+        }
         any_draw |= d.draw[l] != 0;
       }
       s.t[l] = s.tn[l];
       s.v[l] = vn_l[l];
     }
     if (!any_draw) continue;
-    const MF draw = hn::RebindMask(df, hn::Ne(hn::Load(di, d.draw), hn::Zero(di)));
-    VF cr = hn::Load(df, d.cr), cg = hn::Load(df, d.cg), cb = hn::Load(df, d.cb);
-    if (sc.shaded) {
-      const VF at = hn::Load(df, d.at);
-      shader.shade(grid.gradient(grid.locate(hn::Add(ox, hn::Mul(dx, at)), hn::Add(oy, hn::Mul(dy, at)),
-                                             hn::Add(oz, hn::Mul(dz, at)))),
-                   hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz), &cr, &cg, &cb);
-    }
-    composite(draw, hn::Load(df, d.alpha), cr, cg, cb, s.r, s.g, s.b, s.a);
+    draw_pieces(grid, shader, sc.shaded, d, ox, oy, oz, dx, dy, dz, &s);
   }
 }
 
