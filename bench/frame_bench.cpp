@@ -103,16 +103,19 @@ BENCHMARK(BM_Frame)
     ->Args({3, 50, 1, 2, 512, 2, 2})   // DAS (safe), packet core (best target), compact gradients
     ->Args({3, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({3, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({3, 50, 1, 2, 512, 3, 2})   // ... packet core on AVX2, compact
     ->Args({3, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
     ->Args({3, 50, 0, 2, 512, 1, 1})   // DAS, the paper's rule alone
     ->Args({3, 50, 0, 2, 512, 1, 0})   // DAS before issue 7: no skipping, shading per sample
     ->Args({0, 50, 1, 2, 512, 2, 2})   // fixed 0.5 + ESS + ERT, packet core (best target), compact
     ->Args({0, 50, 1, 2, 512, 2, 1})   // ... exact gradients
     ->Args({0, 50, 1, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({0, 50, 1, 2, 512, 3, 2})   // ... packet core on AVX2, compact
     ->Args({0, 50, 1, 2, 512, 1, 1})   // ... the per-ray path (before the packet core)
     ->Args({0, 50, 0, 2, 512, 2, 2})   // fixed 0.5 + ERT, no skipping, packet core, compact
     ->Args({0, 50, 0, 2, 512, 2, 1})   // ... exact gradients
     ->Args({0, 50, 0, 2, 512, 3, 1})   // ... packet core on AVX2
+    ->Args({0, 50, 0, 2, 512, 3, 2})   // ... packet core on AVX2, compact
     ->Args({0, 50, 0, 2, 512, 1, 1})   // ... the per-ray path
     ->Args({0, 50, 0, 2, 512, 0, 1})   // the same, scalar sampling
     ->Args({0, 50, 1, 2, 512, 0, 1})   // fixed 0.5 + ESS + ERT, scalar sampling

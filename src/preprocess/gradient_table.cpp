@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "dasray/error.h"
@@ -58,11 +59,12 @@ GradientTable::GradientTable(const Volume& volume, GradientFormat format)
     scale_ = range > 0 ? static_cast<float>(range / (compact ? double(gradient_code::kLengthUnits) : 32767.0)) : 1.0f;
     const float inv = 1.0f / scale_;
     count_ = voxels * 3;
-    // The compact codes are read 4 bytes at a time: one byte of padding after the last.
-    grad_.reset(allocate_table(compact ? (count_ + 2) / 2 : count_));
+    // The compact codes are read 4 bytes at a time, and the packet core reads two codes in 8
+    // bytes from any voxel's (the last one's on an nx = 1 volume): kCodePadding zero bytes after the last.
+    grad_.reset(allocate_table(compact ? (count_ + kCodePadding + 1) / 2 : count_));  // in int16s
     if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(need >> 20) + " MiB failed");
     std::uint8_t* codes = reinterpret_cast<std::uint8_t*>(grad_.get());
-    if (compact) codes[count_] = 0;
+    if (compact) std::memset(codes + count_, 0, kCodePadding);
     // One row at a time, with the neighbour rows and their spans fixed per row, so the inner
     // loop is branch-free over the interior and the compiler vectorises it. Same arithmetic
     // as voxel_gradient(): eq. 10's (hi - lo) / 2 with the indices clamped to the grid.

@@ -244,7 +244,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     // Classification and optical depth.
     const VI entry = table_index(table, value);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    const VF sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
+    VF cb, sigma;  // the blue comes with sigma, in one pair gather
+    entry_blue_sigma(entries, entry4, &cb, &sigma);
     const VF tau_old = hn::Load(df, s.tau);
     const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
     hn::Store(hn::IfThenElse(busy, tau, tau_old), df, s.tau);
@@ -268,8 +269,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
           if (is_short[l]) al[l] = 1.0f - std::exp(-sg[l] * ln[l] / ctx.voxel_mm);
         alpha = hn::Load(df, al);
       }
-      VF cr, cg, cb;
-      entry_color(entries, entry4, &cr, &cg, &cb);
+      VF cr, cg;
+      entry_red_green(entries, entry4, &cr, &cg);
       if (shaded)
         shader.shade(grid.gradient(cell), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz), &cr, &cg, &cb);
       composite(draw, alpha, cr, cg, cb, s.r, s.g, s.b, s.a);

@@ -44,6 +44,89 @@ HWY_INLINE void for_each_lane(D d, hn::Mask<D> mask, Fn&& fn) {
   for (; bits != 0; bits &= bits - 1) fn(__builtin_ctzll(bits));
 }
 
+#ifndef DASRAY_EMULATED_GATHERS
+#define DASRAY_EMULATED_GATHERS 0
+#endif
+// 1: the gathers below are scalar loads into an aligned lane buffer, then one vector load
+// (the issue's "scalar loads + inserts"); 0: hardware gathers. Measured in docs/PERFORMANCE.md
+// (issue 12, round 6): hardware gathers win on Zen 4 at both widths, so 0 is the build.
+constexpr bool kEmulatedGathers = DASRAY_EMULATED_GATHERS != 0;
+#ifndef DASRAY_PAIR_CODES
+#define DASRAY_PAIR_CODES 1
+#endif
+#ifndef DASRAY_PAIR_TF
+#define DASRAY_PAIR_TF 1
+#endif
+#ifndef DASRAY_PAIR_SPECULAR
+#define DASRAY_PAIR_SPECULAR 1
+#endif
+
+// The 32-bit words at base + offset[l] (byte offsets).
+HWY_INLINE VI gather_word(const void* base, VI offset) {
+  const DI di;
+  if constexpr (kEmulatedGathers) {
+    alignas(64) std::int32_t off[kMaxLanes], word[kMaxLanes];
+    hn::Store(offset, di, off);
+    const auto* bytes = static_cast<const std::uint8_t*>(base);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int l = 0; l < W; ++l) std::memcpy(&word[l], bytes + off[l], sizeof(word[l]));
+    return hn::Load(di, word);
+  } else {
+    return hn::GatherOffset(di, static_cast<const std::int32_t*>(base), offset);
+  }
+}
+
+// A pair gather: the 8 bytes at base + offset[l] in one 64-bit element (two half-width
+// gathers over the lanes), split into *lo = bytes [0, 4) and *hi = bytes [kHiByte,
+// kHiByte + 4) of each lane. Two values adjacent in memory cost one gather element a lane
+// instead of two (Zen 4's gathers cost about one load per element, whatever the width).
+template <int kHiByte>
+HWY_INLINE void gather_pair(const void* base, VI offset, VI* lo, VI* hi) {
+  static_assert(kHiByte >= 1 && kHiByte <= 4, "hi starts inside the 8 bytes");
+  const DI di;
+#if DASRAY_EMULATED_GATHERS || HWY_TARGET == HWY_SCALAR  // one lane: the load is the gather
+  {
+    alignas(64) std::int32_t off[kMaxLanes], w0[kMaxLanes], w1[kMaxLanes];
+    hn::Store(offset, di, off);
+    const auto* bytes = static_cast<const std::uint8_t*>(base);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int l = 0; l < W; ++l) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes + off[l], sizeof(word));
+      w0[l] = static_cast<std::int32_t>(word);
+      w1[l] = static_cast<std::int32_t>(word >> (8 * kHiByte));
+    }
+    *lo = hn::Load(di, w0);
+    *hi = hn::Load(di, w1);
+  }
+#else
+  {
+    const hn::Repartition<std::uint64_t, DI> du64;
+    const hn::Repartition<std::int64_t, DI> di64;
+    const hn::Half<DI> dh;
+    const auto* words = static_cast<const std::uint64_t*>(base);
+    const auto a = hn::GatherOffset(du64, words, hn::PromoteTo(di64, hn::LowerHalf(dh, offset)));
+    const auto b = hn::GatherOffset(du64, words, hn::PromoteTo(di64, hn::UpperHalf(dh, offset)));
+    // The low 32 bits of each 64-bit lane are its even 32-bit lane: ConcatEven keeps lane order.
+    *lo = hn::ConcatEven(di, hn::BitCast(di, b), hn::BitCast(di, a));
+    if constexpr (kHiByte == 4)
+      *hi = hn::ConcatOdd(di, hn::BitCast(di, b), hn::BitCast(di, a));
+    else
+      *hi = hn::ConcatEven(di, hn::BitCast(di, hn::ShiftRight<8 * kHiByte>(b)),
+                           hn::BitCast(di, hn::ShiftRight<8 * kHiByte>(a)));
+  }
+#endif
+}
+
+// The adjacent floats (p[index], p[index + 1]) of every lane.
+HWY_INLINE void gather_float_pair(const float* p, VI index, VF* lo, VF* hi) {
+  const DF df;
+  VI a, b;
+  gather_pair<4>(p, hn::ShiftLeft<2>(index), &a, &b);
+  *lo = hn::BitCast(df, a);
+  *hi = hn::BitCast(df, b);
+}
+
 HWY_INLINE VF lerp(VF a, VF b, VF t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); }
 
 // The two 16-bit halves of 32-bit lanes as floats.
@@ -88,6 +171,7 @@ class Grid {
       step[a] = n[a] > 1 ? 1 : 0;
       n_[a] = n[a];
     }
+    x_flat_ = n[0] == 1;
     stride_y_ = hn::Set(di, sc.nx);
     stride_z_ = hn::Set(di, sc.nx * sc.ny);
     vox_oy_ = hn::Set(di, sc.voxel_bytes * step[1] * sc.nx);
@@ -118,7 +202,6 @@ class Grid {
   // T is the voxel type (uint8_t, int16_t, uint16_t).
   template <class T>
   HWY_INLINE VF value(const Cell& c) const {
-    const DI di;
     VF a0, a1, b0, b1, c0, c1, d0, d1;
     if constexpr (sizeof(T) == 1) {
       const VI bytes = c.index;
@@ -129,10 +212,10 @@ class Grid {
     } else {
       constexpr bool Signed = std::is_signed_v<T>;
       const VI bytes = hn::ShiftLeft<1>(c.index);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, bytes), &a0, &a1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
+      unpack<Signed>(gather_word(voxels_, bytes), &a0, &a1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
     }
     return lerp(lerp(lerp(a0, a1, c.u), lerp(b0, b1, c.u), c.v), lerp(lerp(c0, c1, c.u), lerp(d0, d1, c.u), c.v),
                 c.w);
@@ -192,7 +275,7 @@ class Grid {
     const VI index = hn::Add(round(px, 0), hn::Add(hn::Mul(round(py, 1), stride_y_), hn::Mul(round(pz, 2), stride_z_)));
     Gradient g;
     if (compact()) {
-      decode(hn::GatherOffset(di, codes_, hn::Mul(index, hn::Set(di, 3))), &g);
+      decode(gather_word(codes_, hn::Mul(index, hn::Set(di, 3))), &g);
       return {hn::Mul(g.x, grad_scale_), hn::Mul(g.y, grad_scale_), hn::Mul(g.z, grad_scale_)};
     }
     const VI b = hn::Mul(index, hn::Set(di, 6));
@@ -215,7 +298,7 @@ class Grid {
     const DU du;
     const VI base = hn::Max(hn::Sub(off, hn::Set(di, 2)), hn::Zero(di));
     const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(off, base)));
-    const VI word = hn::BitCast(di, hn::BitCast(du, hn::GatherOffset(di, voxels_, base)) >> shift);
+    const VI word = hn::BitCast(di, hn::BitCast(du, gather_word(voxels_, base)) >> shift);
     *lo = hn::ConvertTo(df, hn::And(word, hn::Set(di, 0xff)));
     *hi = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(word), hn::Set(di, 0xff)));
   }
@@ -248,8 +331,16 @@ class Grid {
     Gradient row[4];  // the x-lerps of the corner pairs (j, k) = (0,0), (1,0), (0,1), (1,1)
     for (int r = 0; r < 4; ++r) {
       Gradient g0, g1;
-      decode(hn::GatherOffset(di, codes_, oyz[r]), &g0);
-      decode(hn::GatherOffset(di, codes_, hn::Add(oyz[r], code_ox_)), &g1);
+#if DASRAY_PAIR_CODES
+      VI w0, w1;
+      gather_pair<3>(codes_, oyz[r], &w0, &w1);  // the x-neighbour's code starts 3 bytes on
+      decode(w0, &g0);
+      if (x_flat_) g1 = g0;
+      else decode(w1, &g1);
+#else
+      decode(gather_word(codes_, oyz[r]), &g0);
+      decode(gather_word(codes_, hn::Add(oyz[r], code_ox_)), &g1);
+#endif
       row[r] = {lerp(g0.x, g1.x, c.u), lerp(g0.y, g1.y, c.u), lerp(g0.z, g1.z, c.u)};
     }
     auto tri = [&](VF Gradient::*a) {
@@ -274,6 +365,7 @@ class Grid {
   VF hi_[3];
   VI last_[3];
   int n_[3];
+  bool x_flat_;  // nx = 1: a cell's x-neighbour is the voxel itself
   VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_ox_, code_oy_, code_oz_;
   VF grad_scale_;
 };
@@ -309,8 +401,13 @@ class Shader {
     const VF f = hn::Mul(n_dot_l, steps_);
     const VI i = hn::ConvertTo(di, f);
     const VI ic = hn::Min(i, below_last_);
+#if DASRAY_PAIR_SPECULAR
+    VF lo, hi;
+    gather_float_pair(table_, ic, &lo, &hi);
+#else
     const VF lo = hn::GatherIndex(df, table_, ic);
     const VF hi = hn::GatherIndex(df, table_, hn::Add(ic, hn::Set(di, 1)));
+#endif
     const VF power = hn::IfThenElse(hn::RebindMask(df, hn::Gt(i, below_last_)), top_,
                                     hn::Add(lo, hn::Mul(hn::Sub(hi, lo), hn::Sub(f, hn::ConvertTo(df, i)))));
     const VF specular = hn::Mul(specular_, power);
@@ -326,13 +423,27 @@ class Shader {
   VI below_last_;
 };
 
-// The RGB of table entries (TfTable::entries, 4 floats each) at entry * 4.
-HWY_INLINE void entry_color(const float* entries, VI entry4, VF* r, VF* g, VF* b) {
+// TfTable::entries (4 floats an entry: r, g, b, sigma) at entry * 4 = entry4, gathered as
+// two pairs: (b, sigma), which every sample needs, and (r, g), which only a drawn one does.
+HWY_INLINE void entry_blue_sigma(const float* entries, VI entry4, VF* b, VF* sigma) {
+#if DASRAY_PAIR_TF
+  gather_float_pair(entries, hn::Add(entry4, hn::Set(DI(), 2)), b, sigma);
+#else
+  const DF df;
+  const DI di;
+  *b = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 2)));
+  *sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
+#endif
+}
+HWY_INLINE void entry_red_green(const float* entries, VI entry4, VF* r, VF* g) {
+#if DASRAY_PAIR_TF
+  gather_float_pair(entries, entry4, r, g);
+#else
   const DF df;
   const DI di;
   *r = hn::GatherIndex(df, entries, entry4);
   *g = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 1)));
-  *b = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 2)));
+#endif
 }
 
 // TfTable::index: clamp to the table, round half up.
