@@ -143,6 +143,35 @@ TEST(PacketCore, PhantomMatchesScalarAndIsThreadCountIndependent) {
   }
 }
 
+// The packet core reads a cell's two x-adjacent gradient codes in one 8-byte read; at the far
+// corner's cell that read starts at the second-last voxel's code and ends 2 bytes past the
+// last one, inside the code table's padding. These volumes have 699 050 voxels, so the table
+// with its padding fills one 2 MiB page exactly and a read past the padding leaves the
+// allocation (ASan reports it); the camera frames the far corner, where those reads happen.
+TEST(PacketCore, PairGathersAtTheLastVoxelStayInsideTheCodeTable) {
+  Restore restore;
+  if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";
+  for (const Dims dims : {Dims{50, 341, 41}, Dims{2, 25, 13981}}) {
+    ASSERT_EQ(dims.voxel_count(), 699050);
+    const Volume v = noisy_volume(ScalarType::int16, dims, 5u);
+    RenderParams p;
+    p.width = p.height = 32;
+    p.camera.azimuth_deg = 30;
+    p.camera.elevation_deg = 20;
+    const double x1 = double(dims.x - 1), y1 = double(dims.y - 1), z1 = double(dims.z - 1);
+    p.crop = CropBox{x1 - 1, x1, y1 - 2, y1, z1 - 2, z1};
+    const Vec3 s = v.spacing_mm();  // frame the crop: every ray meets it
+    p.camera.fit_center_mm = v.origin_mm() + Vec3{(x1 - 1) * s.x, (y1 - 1) * s.y, (z1 - 1) * s.z};
+    p.camera.fit_radius_mm = 4;
+    set_packet_core(true);
+    const RenderResult packet = render(v, ramp_tf(), p);
+    EXPECT_GT(packet.stats.packet_lane_steps, 0) << "the packet core ran";
+    set_packet_core(false);
+    expect_same(packet, render(v, ramp_tf(), p), "far corner of " + std::to_string(dims.x) + " x " +
+                                                     std::to_string(dims.y) + " x " + std::to_string(dims.z));
+  }
+}
+
 TEST(PacketCore, FallsBackToScalarForWhatItDoesNotKnow) {
   Restore restore;
   if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";

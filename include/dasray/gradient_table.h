@@ -74,10 +74,9 @@ class GradientTable {
   }
   // The exact format's int16 triples, x fastest (the packet core gathers from them).
   const std::int16_t* raw() const { return grad_.get(); }
-  // The compact format's 3-byte codes, x fastest, followed by kCodePadding zero bytes so an
-  // 8-byte read at any code (the packet core's pair of x-neighbours) stays inside the allocation.
+  // The compact format's 3-byte codes, x fastest, then 2 zero bytes: a 32-bit read of the last
+  // code and the packet core's 8-byte read of the last two stay inside the allocation.
   const std::uint8_t* codes() const { return reinterpret_cast<const std::uint8_t*>(grad_.get()); }
-  static constexpr std::size_t kCodePadding = 5;
   Vec3f at(int i, int j, int k) const {
     const std::size_t index = std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k);
     if (format_ == GradientFormat::compact) {

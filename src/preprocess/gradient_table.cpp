@@ -20,6 +20,9 @@ namespace {
 // call and dominated the table build.)
 inline std::int16_t quantize(float x) { return static_cast<std::int16_t>(x + (x >= 0 ? 0.5f : -0.5f)); }
 
+// The zero bytes after the compact codes (see where the table is built).
+constexpr std::size_t kCodePadding = 2;
+
 // 2 MiB-aligned storage the kernel may back with huge pages; nullptr if allocation fails.
 std::int16_t* allocate_table(std::size_t count) {
   constexpr std::size_t kHugePage = std::size_t(2) << 20;
@@ -59,8 +62,9 @@ GradientTable::GradientTable(const Volume& volume, GradientFormat format)
     scale_ = range > 0 ? static_cast<float>(range / (compact ? double(gradient_code::kLengthUnits) : 32767.0)) : 1.0f;
     const float inv = 1.0f / scale_;
     count_ = voxels * 3;
-    // The compact codes are read 4 bytes at a time, and the packet core reads two codes in 8
-    // bytes from any voxel's (the last one's on an nx = 1 volume): kCodePadding zero bytes after the last.
+    // The compact codes are read 4 bytes at a time, and the packet core (nx >= 2) reads a
+    // cell's two x-neighbours in 8 bytes, from the second-last voxel's code at most: 2 bytes
+    // past the last code, so kCodePadding zero bytes after it.
     grad_.reset(allocate_table(compact ? (count_ + kCodePadding + 1) / 2 : count_));  // in int16s
     if (!grad_) throw Error(ErrorKind::memory, "gradient table: allocation of " + std::to_string(need >> 20) + " MiB failed");
     std::uint8_t* codes = reinterpret_cast<std::uint8_t*>(grad_.get());

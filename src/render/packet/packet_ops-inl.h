@@ -171,7 +171,6 @@ class Grid {
       step[a] = n[a] > 1 ? 1 : 0;
       n_[a] = n[a];
     }
-    x_flat_ = n[0] == 1;
     stride_y_ = hn::Set(di, sc.nx);
     stride_z_ = hn::Set(di, sc.nx * sc.ny);
     vox_oy_ = hn::Set(di, sc.voxel_bytes * step[1] * sc.nx);
@@ -335,8 +334,7 @@ class Grid {
       VI w0, w1;
       gather_pair<3>(codes_, oyz[r], &w0, &w1);  // the x-neighbour's code starts 3 bytes on
       decode(w0, &g0);
-      if (x_flat_) g1 = g0;
-      else decode(w1, &g1);
+      decode(w1, &g1);
 #else
       decode(gather_word(codes_, oyz[r]), &g0);
       decode(gather_word(codes_, hn::Add(oyz[r], code_ox_)), &g1);
@@ -365,7 +363,6 @@ class Grid {
   VF hi_[3];
   VI last_[3];
   int n_[3];
-  bool x_flat_;  // nx = 1: a cell's x-neighbour is the voxel itself
   VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_ox_, code_oy_, code_oz_;
   VF grad_scale_;
 };
