@@ -5,9 +5,9 @@
 // its ray, bit for bit; tests/packet_core_test.cpp checks it on both widths.
 //
 // Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
-// each a pair of x-neighbours), classification (a gather from the table), optical depth; the
-// lanes whose sample is not transparent then gather colour and the 8 gradient corners, shade
-// and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
+// each a pair of x-neighbours), classification (the entry's (blue, sigma) pair), optical
+// depth; the lanes whose sample is not transparent then fetch the (red, green) pair and the 8
+// gradient codes (four pairs of x-neighbours), shade and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
 // occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.

@@ -44,22 +44,18 @@ HWY_INLINE void for_each_lane(D d, hn::Mask<D> mask, Fn&& fn) {
   for (; bits != 0; bits &= bits - 1) fn(__builtin_ctzll(bits));
 }
 
+// Hardware gathers or scalar loads into an aligned lane buffer and one vector load (the
+// issue's "scalar loads + inserts"), measured on Zen 4 in docs/PERFORMANCE.md (issue 12,
+// round 6) at both widths: for 32-bit words the two tie, so the words stay hardware gathers;
+// for pairs the scalar loads win by 3-7 % (the hardware pair takes two 64-bit gathers, two
+// index widenings and two lane shuffles), so pairs are loaded. 1 selects the other way.
 #ifndef DASRAY_EMULATED_GATHERS
 #define DASRAY_EMULATED_GATHERS 0
 #endif
-// 1: the gathers below are scalar loads into an aligned lane buffer, then one vector load
-// (the issue's "scalar loads + inserts"); 0: hardware gathers. Measured in docs/PERFORMANCE.md
-// (issue 12, round 6): hardware gathers win on Zen 4 at both widths, so 0 is the build.
+#ifndef DASRAY_EMULATED_PAIRS
+#define DASRAY_EMULATED_PAIRS 1
+#endif
 constexpr bool kEmulatedGathers = DASRAY_EMULATED_GATHERS != 0;
-#ifndef DASRAY_PAIR_CODES
-#define DASRAY_PAIR_CODES 1
-#endif
-#ifndef DASRAY_PAIR_TF
-#define DASRAY_PAIR_TF 1
-#endif
-#ifndef DASRAY_PAIR_SPECULAR
-#define DASRAY_PAIR_SPECULAR 1
-#endif
 
 // The 32-bit words at base + offset[l] (byte offsets).
 HWY_INLINE VI gather_word(const void* base, VI offset) {
@@ -76,15 +72,15 @@ HWY_INLINE VI gather_word(const void* base, VI offset) {
   }
 }
 
-// A pair gather: the 8 bytes at base + offset[l] in one 64-bit element (two half-width
-// gathers over the lanes), split into *lo = bytes [0, 4) and *hi = bytes [kHiByte,
-// kHiByte + 4) of each lane. Two values adjacent in memory cost one gather element a lane
+// A pair gather: the 8 bytes at base + offset[l], one load a lane (or one 64-bit gather
+// element: two half-width gathers over the lanes), split into *lo = bytes [0, 4) and
+// *hi = bytes [kHiByte, kHiByte + 4). Two values adjacent in memory cost one load a lane
 // instead of two (Zen 4's gathers cost about one load per element, whatever the width).
 template <int kHiByte>
 HWY_INLINE void gather_pair(const void* base, VI offset, VI* lo, VI* hi) {
   static_assert(kHiByte >= 1 && kHiByte <= 4, "hi starts inside the 8 bytes");
   const DI di;
-#if DASRAY_EMULATED_GATHERS || HWY_TARGET == HWY_SCALAR  // one lane: the load is the gather
+#if DASRAY_EMULATED_PAIRS || HWY_TARGET == HWY_SCALAR  // one lane: the load is the gather
   {
     alignas(64) std::int32_t off[kMaxLanes], w0[kMaxLanes], w1[kMaxLanes];
     hn::Store(offset, di, off);
@@ -178,7 +174,6 @@ class Grid {
     grad_ox_ = hn::Set(di, 6 * step[0]);
     grad_oy_ = hn::Set(di, 6 * step[1] * sc.nx);
     grad_oz_ = hn::Set(di, 6 * step[2] * sc.nx * sc.ny);
-    code_ox_ = hn::Set(di, 3 * step[0]);
     code_oy_ = hn::Set(di, 3 * step[1] * sc.nx);
     code_oz_ = hn::Set(di, 3 * step[2] * sc.nx * sc.ny);
     grad_scale_ = hn::Set(df, sc.gradient_scale);
@@ -321,8 +316,9 @@ class Grid {
     g->z = hn::Mul(z, m);
   }
 
-  // GradientTable::compact_trilinear: one gather a corner (3 bytes at 3 * index; the table's
-  // padding byte keeps the last read inside it), decode, the same lerps, then the scale.
+  // GradientTable::compact_trilinear: one pair gather a row of x-neighbours (6 bytes of the 8
+  // at 3 * index; the table's 2 padding bytes keep the far corner's read inside it), decode,
+  // the same lerps, then the scale.
   HWY_INLINE Gradient compact_gradient(const Cell& c) const {
     const DI di;
     const VI b = hn::Mul(c.index, hn::Set(di, 3));
@@ -330,15 +326,10 @@ class Grid {
     Gradient row[4];  // the x-lerps of the corner pairs (j, k) = (0,0), (1,0), (0,1), (1,1)
     for (int r = 0; r < 4; ++r) {
       Gradient g0, g1;
-#if DASRAY_PAIR_CODES
       VI w0, w1;
-      gather_pair<3>(codes_, oyz[r], &w0, &w1);  // the x-neighbour's code starts 3 bytes on
+      gather_pair<3>(codes_, oyz[r], &w0, &w1);  // the x-neighbour's code 3 bytes on (nx >= 2)
       decode(w0, &g0);
       decode(w1, &g1);
-#else
-      decode(gather_word(codes_, oyz[r]), &g0);
-      decode(gather_word(codes_, hn::Add(oyz[r], code_ox_)), &g1);
-#endif
       row[r] = {lerp(g0.x, g1.x, c.u), lerp(g0.y, g1.y, c.u), lerp(g0.z, g1.z, c.u)};
     }
     auto tri = [&](VF Gradient::*a) {
@@ -363,7 +354,7 @@ class Grid {
   VF hi_[3];
   VI last_[3];
   int n_[3];
-  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_ox_, code_oy_, code_oz_;
+  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_oy_, code_oz_;
   VF grad_scale_;
 };
 
@@ -398,13 +389,8 @@ class Shader {
     const VF f = hn::Mul(n_dot_l, steps_);
     const VI i = hn::ConvertTo(di, f);
     const VI ic = hn::Min(i, below_last_);
-#if DASRAY_PAIR_SPECULAR
     VF lo, hi;
-    gather_float_pair(table_, ic, &lo, &hi);
-#else
-    const VF lo = hn::GatherIndex(df, table_, ic);
-    const VF hi = hn::GatherIndex(df, table_, hn::Add(ic, hn::Set(di, 1)));
-#endif
+    gather_float_pair(table_, ic, &lo, &hi);  // ic + 1 <= kSpecularSteps: inside the table
     const VF power = hn::IfThenElse(hn::RebindMask(df, hn::Gt(i, below_last_)), top_,
                                     hn::Add(lo, hn::Mul(hn::Sub(hi, lo), hn::Sub(f, hn::ConvertTo(df, i)))));
     const VF specular = hn::Mul(specular_, power);
@@ -423,24 +409,10 @@ class Shader {
 // TfTable::entries (4 floats an entry: r, g, b, sigma) at entry * 4 = entry4, gathered as
 // two pairs: (b, sigma), which every sample needs, and (r, g), which only a drawn one does.
 HWY_INLINE void entry_blue_sigma(const float* entries, VI entry4, VF* b, VF* sigma) {
-#if DASRAY_PAIR_TF
   gather_float_pair(entries, hn::Add(entry4, hn::Set(DI(), 2)), b, sigma);
-#else
-  const DF df;
-  const DI di;
-  *b = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 2)));
-  *sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
-#endif
 }
 HWY_INLINE void entry_red_green(const float* entries, VI entry4, VF* r, VF* g) {
-#if DASRAY_PAIR_TF
   gather_float_pair(entries, entry4, r, g);
-#else
-  const DF df;
-  const DI di;
-  *r = hn::GatherIndex(df, entries, entry4);
-  *g = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 1)));
-#endif
 }
 
 // TfTable::index: clamp to the table, round half up.
