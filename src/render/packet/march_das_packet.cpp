@@ -220,8 +220,7 @@ class DasStepper {
     VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1_, d2_), voxel);
     const VI entry = table_index(table, v);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    VF cb, sigma;  // the blue comes with sigma, in one pair gather
-    entry_blue_sigma(entries_, entry4, &cb, &sigma);
+    const VF sigma = entry_sigma(entries_, entry4);
     step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material_), step);
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
@@ -252,8 +251,8 @@ class DasStepper {
         hn::Store(len, df, len_l);
         hn::Store(zero, df, alpha_l);
         for_each_lane(df, draw, [&](int l) { alpha_l[l] = control.piece_alpha(sigma_l[l], len_l[l]); });
-        VF cr, cg;
-        entry_red_green(entries_, entry4, &cr, &cg);
+        VF cr, cg, cb;
+        entry_color(entries_, entry4, &cr, &cg, &cb);
         if (sc_.shaded) {
           const VF px = hn::Add(ox, hn::Mul(dx, t)), py = hn::Add(oy, hn::Mul(dy, t)), pz = hn::Add(oz, hn::Mul(dz, t));
           shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),

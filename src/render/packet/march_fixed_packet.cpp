@@ -5,8 +5,8 @@
 // its ray, bit for bit; tests/packet_core_test.cpp checks it on both widths.
 //
 // Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
-// each a pair of x-neighbours), classification (the entry's (blue, sigma) pair), optical
-// depth; the lanes whose sample is not transparent then fetch the (red, green) pair and the 8
+// each a pair of x-neighbours), classification (a gather of sigma), optical depth; the
+// lanes whose sample is not transparent then fetch the colour ((r, g) pair, b) and the 8
 // gradient codes (four pairs of x-neighbours), shade and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
 // occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
@@ -244,8 +244,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     // Classification and optical depth.
     const VI entry = table_index(table, value);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    VF cb, sigma;  // the blue comes with sigma, in one pair gather
-    entry_blue_sigma(entries, entry4, &cb, &sigma);
+    const VF sigma = entry_sigma(entries, entry4);
     const VF tau_old = hn::Load(df, s.tau);
     const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
     hn::Store(hn::IfThenElse(busy, tau, tau_old), df, s.tau);
@@ -269,8 +268,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
           if (is_short[l]) al[l] = 1.0f - std::exp(-sg[l] * ln[l] / ctx.voxel_mm);
         alpha = hn::Load(df, al);
       }
-      VF cr, cg;
-      entry_red_green(entries, entry4, &cr, &cg);
+      VF cr, cg, cb;
+      entry_color(entries, entry4, &cr, &cg, &cb);
       if (shaded)
         shader.shade(grid.gradient(cell), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz), &cr, &cg, &cb);
       composite(draw, alpha, cr, cg, cb, s.r, s.g, s.b, s.a);

@@ -406,13 +406,16 @@ class Shader {
   VI below_last_;
 };
 
-// TfTable::entries (4 floats an entry: r, g, b, sigma) at entry * 4 = entry4, gathered as
-// two pairs: (b, sigma), which every sample needs, and (r, g), which only a drawn one does.
-HWY_INLINE void entry_blue_sigma(const float* entries, VI entry4, VF* b, VF* sigma) {
-  gather_float_pair(entries, hn::Add(entry4, hn::Set(DI(), 2)), b, sigma);
+// TfTable::entries (4 floats an entry: r, g, b, sigma) at entry * 4 = entry4. Every sample
+// needs sigma, a drawn one the colour: sigma alone stays a hardware gather (most samples are
+// transparent; a (b, sigma) pair read for every sample measured 0.92-0.97x on the no-skip
+// rows), the colour is the (r, g) pair and b.
+HWY_INLINE VF entry_sigma(const float* entries, VI entry4) {
+  return hn::GatherIndex(DF(), entries, hn::Add(entry4, hn::Set(DI(), 3)));
 }
-HWY_INLINE void entry_red_green(const float* entries, VI entry4, VF* r, VF* g) {
+HWY_INLINE void entry_color(const float* entries, VI entry4, VF* r, VF* g, VF* b) {
   gather_float_pair(entries, entry4, r, g);
+  *b = hn::GatherIndex(DF(), entries, hn::Add(entry4, hn::Set(DI(), 2)));
 }
 
 // TfTable::index: clamp to the table, round half up.
