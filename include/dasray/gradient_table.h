@@ -74,8 +74,8 @@ class GradientTable {
   }
   // The exact format's int16 triples, x fastest (the packet core gathers from them).
   const std::int16_t* raw() const { return grad_.get(); }
-  // The compact format's 3-byte codes, x fastest, followed by one padding byte so a 32-bit
-  // read of the last code stays inside the allocation.
+  // The compact format's 3-byte codes, x fastest, then 2 zero bytes: a 32-bit read of the last
+  // code and the packet core's 8-byte read of the last two stay inside the allocation.
   const std::uint8_t* codes() const { return reinterpret_cast<const std::uint8_t*>(grad_.get()); }
   Vec3f at(int i, int j, int k) const {
     const std::size_t index = std::size_t(i) + std::size_t(nx_) * (j + std::size_t(ny_) * k);

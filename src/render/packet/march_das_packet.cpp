@@ -220,7 +220,7 @@ class DasStepper {
     VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1_, d2_), voxel);
     const VI entry = table_index(table, v);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    const VF sigma = hn::GatherIndex(df, entries_, hn::Add(entry4, hn::Set(di, 3)));
+    const VF sigma = entry_sigma(entries_, entry4);
     step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material_), step);
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);

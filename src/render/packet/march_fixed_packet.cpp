@@ -5,9 +5,9 @@
 // its ray, bit for bit; tests/packet_core_test.cpp checks it on both widths.
 //
 // Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
-// each a pair of x-neighbours), classification (a gather from the table), optical depth; the
-// lanes whose sample is not transparent then gather colour and the 8 gradient corners, shade
-// and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
+// each a pair of x-neighbours), classification (a gather of sigma), optical depth; the
+// lanes whose sample is not transparent then fetch the colour ((r, g) pair, b) and the 8
+// gradient codes (four pairs of x-neighbours), shade and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
 // occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.
@@ -244,7 +244,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     // Classification and optical depth.
     const VI entry = table_index(table, value);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    const VF sigma = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 3)));
+    const VF sigma = entry_sigma(entries, entry4);
     const VF tau_old = hn::Load(df, s.tau);
     const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
     hn::Store(hn::IfThenElse(busy, tau, tau_old), df, s.tau);

@@ -44,6 +44,85 @@ HWY_INLINE void for_each_lane(D d, hn::Mask<D> mask, Fn&& fn) {
   for (; bits != 0; bits &= bits - 1) fn(__builtin_ctzll(bits));
 }
 
+// Hardware gathers or scalar loads into an aligned lane buffer and one vector load (the
+// issue's "scalar loads + inserts"), measured on Zen 4 in docs/PERFORMANCE.md (issue 12,
+// round 6) at both widths: for 32-bit words the two tie, so the words stay hardware gathers;
+// for pairs the scalar loads win by 3-7 % (the hardware pair takes two 64-bit gathers, two
+// index widenings and two lane shuffles), so pairs are loaded. 1 selects the other way.
+#ifndef DASRAY_EMULATED_GATHERS
+#define DASRAY_EMULATED_GATHERS 0
+#endif
+#ifndef DASRAY_EMULATED_PAIRS
+#define DASRAY_EMULATED_PAIRS 1
+#endif
+constexpr bool kEmulatedGathers = DASRAY_EMULATED_GATHERS != 0;
+
+// The 32-bit words at base + offset[l] (byte offsets).
+HWY_INLINE VI gather_word(const void* base, VI offset) {
+  const DI di;
+  if constexpr (kEmulatedGathers) {
+    alignas(64) std::int32_t off[kMaxLanes], word[kMaxLanes];
+    hn::Store(offset, di, off);
+    const auto* bytes = static_cast<const std::uint8_t*>(base);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int l = 0; l < W; ++l) std::memcpy(&word[l], bytes + off[l], sizeof(word[l]));
+    return hn::Load(di, word);
+  } else {
+    return hn::GatherOffset(di, static_cast<const std::int32_t*>(base), offset);
+  }
+}
+
+// A pair gather: the 8 bytes at base + offset[l], one load a lane (or one 64-bit gather
+// element: two half-width gathers over the lanes), split into *lo = bytes [0, 4) and
+// *hi = bytes [kHiByte, kHiByte + 4). Two values adjacent in memory cost one load a lane
+// instead of two (Zen 4's gathers cost about one load per element, whatever the width).
+template <int kHiByte>
+HWY_INLINE void gather_pair(const void* base, VI offset, VI* lo, VI* hi) {
+  static_assert(kHiByte >= 1 && kHiByte <= 4, "hi starts inside the 8 bytes");
+  const DI di;
+#if DASRAY_EMULATED_PAIRS || HWY_TARGET == HWY_SCALAR  // one lane: the load is the gather
+  {
+    alignas(64) std::int32_t off[kMaxLanes], w0[kMaxLanes], w1[kMaxLanes];
+    hn::Store(offset, di, off);
+    const auto* bytes = static_cast<const std::uint8_t*>(base);
+    const int W = static_cast<int>(hn::Lanes(di));
+    for (int l = 0; l < W; ++l) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes + off[l], sizeof(word));
+      w0[l] = static_cast<std::int32_t>(word);
+      w1[l] = static_cast<std::int32_t>(word >> (8 * kHiByte));
+    }
+    *lo = hn::Load(di, w0);
+    *hi = hn::Load(di, w1);
+  }
+#else
+  {
+    const hn::Repartition<std::uint64_t, DI> du64;
+    const hn::Repartition<std::int64_t, DI> di64;
+    const hn::Half<DI> dh;
+    const auto* words = static_cast<const std::uint64_t*>(base);
+    const auto a = hn::GatherOffset(du64, words, hn::PromoteTo(di64, hn::LowerHalf(dh, offset)));
+    const auto b = hn::GatherOffset(du64, words, hn::PromoteTo(di64, hn::UpperHalf(dh, offset)));
+    // The low 32 bits of each 64-bit lane are its even 32-bit lane: ConcatEven keeps lane order.
+    *lo = hn::ConcatEven(di, hn::BitCast(di, b), hn::BitCast(di, a));
+    if constexpr (kHiByte == 4)
+      *hi = hn::ConcatOdd(di, hn::BitCast(di, b), hn::BitCast(di, a));
+    else
+      *hi = hn::ConcatEven(di, hn::BitCast(di, hn::ShiftRight<8 * kHiByte>(b)),
+                           hn::BitCast(di, hn::ShiftRight<8 * kHiByte>(a)));
+  }
+#endif
+}
+
+// The adjacent floats (p[index], p[index + 1]) of every lane.
+HWY_INLINE void gather_float_pair(const float* p, VI index, VF* lo, VF* hi) {
+  const DF df;
+  VI a, b;
+  gather_pair<4>(p, hn::ShiftLeft<2>(index), &a, &b);
+  *lo = hn::BitCast(df, a);
+  *hi = hn::BitCast(df, b);
+}
+
 HWY_INLINE VF lerp(VF a, VF b, VF t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); }
 
 // The two 16-bit halves of 32-bit lanes as floats.
@@ -95,7 +174,6 @@ class Grid {
     grad_ox_ = hn::Set(di, 6 * step[0]);
     grad_oy_ = hn::Set(di, 6 * step[1] * sc.nx);
     grad_oz_ = hn::Set(di, 6 * step[2] * sc.nx * sc.ny);
-    code_ox_ = hn::Set(di, 3 * step[0]);
     code_oy_ = hn::Set(di, 3 * step[1] * sc.nx);
     code_oz_ = hn::Set(di, 3 * step[2] * sc.nx * sc.ny);
     grad_scale_ = hn::Set(df, sc.gradient_scale);
@@ -118,7 +196,6 @@ class Grid {
   // T is the voxel type (uint8_t, int16_t, uint16_t).
   template <class T>
   HWY_INLINE VF value(const Cell& c) const {
-    const DI di;
     VF a0, a1, b0, b1, c0, c1, d0, d1;
     if constexpr (sizeof(T) == 1) {
       const VI bytes = c.index;
@@ -129,10 +206,10 @@ class Grid {
     } else {
       constexpr bool Signed = std::is_signed_v<T>;
       const VI bytes = hn::ShiftLeft<1>(c.index);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, bytes), &a0, &a1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
-      unpack<Signed>(hn::GatherOffset(di, voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
+      unpack<Signed>(gather_word(voxels_, bytes), &a0, &a1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, vox_oy_)), &b0, &b1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, vox_oz_)), &c0, &c1);
+      unpack<Signed>(gather_word(voxels_, hn::Add(bytes, hn::Add(vox_oy_, vox_oz_))), &d0, &d1);
     }
     return lerp(lerp(lerp(a0, a1, c.u), lerp(b0, b1, c.u), c.v), lerp(lerp(c0, c1, c.u), lerp(d0, d1, c.u), c.v),
                 c.w);
@@ -192,7 +269,7 @@ class Grid {
     const VI index = hn::Add(round(px, 0), hn::Add(hn::Mul(round(py, 1), stride_y_), hn::Mul(round(pz, 2), stride_z_)));
     Gradient g;
     if (compact()) {
-      decode(hn::GatherOffset(di, codes_, hn::Mul(index, hn::Set(di, 3))), &g);
+      decode(gather_word(codes_, hn::Mul(index, hn::Set(di, 3))), &g);
       return {hn::Mul(g.x, grad_scale_), hn::Mul(g.y, grad_scale_), hn::Mul(g.z, grad_scale_)};
     }
     const VI b = hn::Mul(index, hn::Set(di, 6));
@@ -215,7 +292,7 @@ class Grid {
     const DU du;
     const VI base = hn::Max(hn::Sub(off, hn::Set(di, 2)), hn::Zero(di));
     const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(off, base)));
-    const VI word = hn::BitCast(di, hn::BitCast(du, hn::GatherOffset(di, voxels_, base)) >> shift);
+    const VI word = hn::BitCast(di, hn::BitCast(du, gather_word(voxels_, base)) >> shift);
     *lo = hn::ConvertTo(df, hn::And(word, hn::Set(di, 0xff)));
     *hi = hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(word), hn::Set(di, 0xff)));
   }
@@ -239,8 +316,9 @@ class Grid {
     g->z = hn::Mul(z, m);
   }
 
-  // GradientTable::compact_trilinear: one gather a corner (3 bytes at 3 * index; the table's
-  // padding byte keeps the last read inside it), decode, the same lerps, then the scale.
+  // GradientTable::compact_trilinear: one pair gather a row of x-neighbours (6 bytes of the 8
+  // at 3 * index; the table's 2 padding bytes keep the far corner's read inside it), decode,
+  // the same lerps, then the scale.
   HWY_INLINE Gradient compact_gradient(const Cell& c) const {
     const DI di;
     const VI b = hn::Mul(c.index, hn::Set(di, 3));
@@ -248,8 +326,10 @@ class Grid {
     Gradient row[4];  // the x-lerps of the corner pairs (j, k) = (0,0), (1,0), (0,1), (1,1)
     for (int r = 0; r < 4; ++r) {
       Gradient g0, g1;
-      decode(hn::GatherOffset(di, codes_, oyz[r]), &g0);
-      decode(hn::GatherOffset(di, codes_, hn::Add(oyz[r], code_ox_)), &g1);
+      VI w0, w1;
+      gather_pair<3>(codes_, oyz[r], &w0, &w1);  // the x-neighbour's code 3 bytes on (nx >= 2)
+      decode(w0, &g0);
+      decode(w1, &g1);
       row[r] = {lerp(g0.x, g1.x, c.u), lerp(g0.y, g1.y, c.u), lerp(g0.z, g1.z, c.u)};
     }
     auto tri = [&](VF Gradient::*a) {
@@ -274,7 +354,7 @@ class Grid {
   VF hi_[3];
   VI last_[3];
   int n_[3];
-  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_ox_, code_oy_, code_oz_;
+  VI stride_y_, stride_z_, vox_oy_, vox_oz_, grad_ox_, grad_oy_, grad_oz_, code_oy_, code_oz_;
   VF grad_scale_;
 };
 
@@ -309,8 +389,8 @@ class Shader {
     const VF f = hn::Mul(n_dot_l, steps_);
     const VI i = hn::ConvertTo(di, f);
     const VI ic = hn::Min(i, below_last_);
-    const VF lo = hn::GatherIndex(df, table_, ic);
-    const VF hi = hn::GatherIndex(df, table_, hn::Add(ic, hn::Set(di, 1)));
+    VF lo, hi;
+    gather_float_pair(table_, ic, &lo, &hi);  // ic + 1 <= kSpecularSteps: inside the table
     const VF power = hn::IfThenElse(hn::RebindMask(df, hn::Gt(i, below_last_)), top_,
                                     hn::Add(lo, hn::Mul(hn::Sub(hi, lo), hn::Sub(f, hn::ConvertTo(df, i)))));
     const VF specular = hn::Mul(specular_, power);
@@ -326,13 +406,16 @@ class Shader {
   VI below_last_;
 };
 
-// The RGB of table entries (TfTable::entries, 4 floats each) at entry * 4.
+// TfTable::entries (4 floats an entry: r, g, b, sigma) at entry * 4 = entry4. Every sample
+// needs sigma, a drawn one the colour: sigma alone stays a hardware gather (most samples are
+// transparent; a (b, sigma) pair read for every sample measured 0.92-0.97x on the no-skip
+// rows), the colour is the (r, g) pair and b.
+HWY_INLINE VF entry_sigma(const float* entries, VI entry4) {
+  return hn::GatherIndex(DF(), entries, hn::Add(entry4, hn::Set(DI(), 3)));
+}
 HWY_INLINE void entry_color(const float* entries, VI entry4, VF* r, VF* g, VF* b) {
-  const DF df;
-  const DI di;
-  *r = hn::GatherIndex(df, entries, entry4);
-  *g = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 1)));
-  *b = hn::GatherIndex(df, entries, hn::Add(entry4, hn::Set(di, 2)));
+  gather_float_pair(entries, entry4, r, g);
+  *b = hn::GatherIndex(DF(), entries, hn::Add(entry4, hn::Set(DI(), 2)));
 }
 
 // TfTable::index: clamp to the table, round half up.
