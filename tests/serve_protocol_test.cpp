@@ -64,6 +64,18 @@ TEST(Protocol, ClampsAbsurdSizes) {
   EXPECT_EQ(parse_client_message(R"({"type":"view","width":1e300})").view.width, kMaxSide);
 }
 
+TEST(Protocol, ScalesAnOversizedCanvasDownWholeKeepingItsAspect) {
+  // A 1-up view at devicePixelRatio 2: clamping the width alone (2048x1600) would stretch the
+  // picture over the page's 16:10 canvas.
+  const ViewRequest v = parse_client_message(R"({"type":"view","width":2560,"height":1600})").view;
+  EXPECT_EQ(v.width, kMaxSide);
+  EXPECT_EQ(v.height, kMaxSide * 1600 / 2560);
+  const ViewRequest tall = parse_client_message(R"({"type":"view","width":1000,"height":4000})").view;
+  EXPECT_EQ(tall.width, 512);
+  EXPECT_EQ(tall.height, kMaxSide);
+  EXPECT_EQ(parse_client_message(R"({"type":"view","width":1278,"height":798})").view.width, 1278);
+}
+
 TEST(Protocol, RefusesMalformedMessagesWithAReason) {
   EXPECT_NE(refusal("{not json").find("malformed JSON"), std::string::npos);
   EXPECT_NE(refusal("[1,2]").find("object"), std::string::npos);

@@ -2,6 +2,7 @@
 
 #include <png.h>
 #include <turbojpeg.h>
+#include <zlib.h>
 
 #include <csetjmp>
 #include <memory>
@@ -52,6 +53,10 @@ std::vector<std::uint8_t> encode_png_fast(const Image8& rgb) {
   }
   png_set_write_fn(png, &out, append_bytes, nullptr);
   png_set_compression_level(png, 1);
+  // Run-length matches only: a render's SUB-filtered rows are mostly runs (the background, flat
+  // shading), so this is as small as level 1's hashed matches (248 vs 252 KB for Cranium at
+  // 1280x800) and faster to find; still lossless.
+  png_set_compression_strategy(png, Z_RLE);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, rgb.width, rgb.height, 8, rgb.channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);

@@ -17,6 +17,21 @@ namespace {
 
 using nlohmann::json;
 
+// The canvas's sides, clamped to [kMinSide, kMaxSide]. An oversized canvas (a 1-up view at
+// devicePixelRatio 2 asks for 2560x1600) is scaled down whole, keeping its aspect: the page
+// stretches the frame over its canvas, so clamping one side alone would distort the picture.
+void parse_canvas(const json& j, ViewRequest* v) {
+  double w = number(j, "width", v->width, -1e308, 1e308), h = number(j, "height", v->height, -1e308, 1e308);
+  const double longest = std::max(w, h);
+  if (longest > kMaxSide) {
+    w *= kMaxSide / longest;
+    h *= kMaxSide / longest;
+  }
+  const auto clamp_side = [](double x) { return static_cast<int>(std::clamp(std::round(x), double(kMinSide), double(kMaxSide))); };
+  v->width = clamp_side(w);
+  v->height = clamp_side(h);
+}
+
 CameraParams parse_camera(const json& j) {
   CameraParams c;
   if (!j.contains("camera") || j["camera"].is_null()) return c;
@@ -93,8 +108,7 @@ ViewRequest parse_view(const json& j, const ViewRequest& defaults) {
   ViewRequest v = defaults;
   v.seq = static_cast<std::int64_t>(number(j, "seq", 0, 0, 9e15));
   v.moving = boolean(j, "moving", false);
-  v.width = side(j, "width", defaults.width);
-  v.height = side(j, "height", defaults.height);
+  parse_canvas(j, &v);
   v.camera = parse_camera(j);
   v.orbit_centre = parse_orbit_centre(j);
   v.mode = text(j, "mode", v.mode);
