@@ -87,7 +87,7 @@ async function run() {
     }
     const m = {};
     for (const k of Object.keys(rows[0])) m[k] = f(median(rows.map((r) => r[k])));
-    out.push({ size: `${width}x${height}`, ...m, first_trip: f(rows[0].trip), first_sampling: f(rows[0].sampling) });
+    out.push({ size: `${width}x${height}`, ...m, first: Object.fromEntries(Object.entries(rows[0]).map(([k, x]) => [k, f(x)])) });
   }
   console.log(JSON.stringify({ mode, frames, load: fs.readFileSync('/proc/loadavg', 'utf8').split(' ')[0], medians_ms: out }));
   process.exit(0);

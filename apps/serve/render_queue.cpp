@@ -1,11 +1,17 @@
 #include "render_queue.h"
 
+#include "frame_memory.h"
+
 #include <cstdio>
 #include <exception>
 
 namespace dasray::serve {
 
-RenderQueue::RenderQueue() : worker_([this] { work(); }) {}
+RenderQueue::RenderQueue(std::size_t prefault_bytes)
+    : worker_([this, prefault_bytes] {
+        if (prefault_bytes > 0) prefault_frame_memory(prefault_bytes);
+        work();
+      }) {}
 
 RenderQueue::~RenderQueue() { stop(); }
 

@@ -20,7 +20,8 @@ class RenderQueue {
   // Runs one task on the worker thread; it must return soon after `cancel` reads true.
   using Task = std::function<void(const std::atomic<bool>& cancel)>;
 
-  RenderQueue();
+  // `prefault_bytes`: heap the worker faults in before its first task (frame_memory.h).
+  explicit RenderQueue(std::size_t prefault_bytes = 0);
   ~RenderQueue();  // stop()
   RenderQueue(const RenderQueue&) = delete;
   RenderQueue& operator=(const RenderQueue&) = delete;

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "frame_memory.h"
 #include "protocol.h"
 #include "render_queue.h"
 #include "scan_store.h"
@@ -66,7 +67,7 @@ class ServerContext {
  private:
   ServerOptions options_;
   ScanStore store_;
-  RenderQueue queue_, slice_queue_;
+  RenderQueue queue_{kStillFramePrefaultBytes}, slice_queue_;
   std::atomic<ClientId> last_client_{0};
   mutable std::mutex load_mutex_;
   std::string loading_, load_error_;
