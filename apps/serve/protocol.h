@@ -27,7 +27,7 @@
 //    voxel-to-patient axes (`--orientation` and `--flip`, dasray/orientation.h), for files without
 //    them; code null keeps the current direction, flips apply after it, in order
 // Every field but "type" has a default; unknown fields are ignored. Sizes are clamped to
-// [kMinSide, kMaxSide]; wrong types, unknown modes or presets, bad numbers -> Error(argument).
+// [kMinSide, kMaxSide] (a view's canvas scaled down whole, keeping its aspect); wrong types, unknown modes or presets, bad numbers -> Error(argument).
 //
 // server -> page: binary frames = uint32 little-endian header length, the header JSON
 // (frame_header), then the JPEG or PNG bytes; text messages for errors and scan changes.
