@@ -55,6 +55,11 @@ class Camera {
   Vec3 up() const { return up_; }
   int width() const { return width_; }
   int height() const { return height_; }
+  // The image plane's half extents (mm orthographic, tan perspective) and projection: what
+  // ray() reads, for set-ups that repeat its arithmetic a block of pixels at a time.
+  double half_width() const { return half_width_; }
+  double half_height() const { return half_height_; }
+  bool orthographic() const { return orthographic_; }
 
  private:
   Vec3 eye_, forward_, right_, up_;

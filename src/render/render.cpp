@@ -31,6 +31,7 @@
 #include "march_gradient_opacity.h"
 #include "march_labels.h"
 #include "march_projection.h"
+#include "block_ray_setup.h"
 #include "packet/packet_batch.h"
 #include "ray_clip.h"
 #include "util/parallel.h"
@@ -331,31 +332,32 @@ RenderResult cast_all(const Field& field, const Volume& geometry, const RayConte
   packet::FixedScene scene;
   const bool packets = packet_scene_for(field, geometry, ctx, p, gradients, &scene);
 
-  // The packet core's tile: the same per-pixel setup as below, gathered into a batch in
-  // 4 x 4 pixel blocks, then marched in lanes.
+  // The packet core's tile: the same per-pixel setup as below, done a 4 x 4 pixel block at a
+  // time (block_ray_setup.h) into a batch, then marched in lanes.
+  const BlockRaySetup block_setup(camera, geometry, frame.origin_mm, box, ctx.world_from_index_gradient);
   auto render_tile_packets = [&](int x0, int y0, RayCounters& counters) {
     const std::uint64_t c0 = stage_ticks();
     packet::RayBatch batch;
+    BlockRays rays;
     for (int by = y0; by < std::min(y0 + kTile, p.height); by += 4)
-      for (int bx = x0; bx < std::min(x0 + kTile, p.width); bx += 4)
-        for (int py = by; py < std::min(by + 4, p.height); ++py)
-          for (int px = bx; px < std::min(bx + 4, p.width); ++px) {
-            const Ray world_ray = camera.ray(px, py);
-            const IndexRay ray = to_index(world_ray, geometry, frame);
-            double t_enter, t_exit;
-            const Ray index_ray{{ray.origin.x, ray.origin.y, ray.origin.z}, {ray.direction.x, ray.direction.y, ray.direction.z}};
-            if (!intersect_box(index_ray, box, &t_enter, &t_exit) || !clip.narrow(ray, world_ray, &t_enter, &t_exit))
-              continue;
-            ++counters.rays;
-            const ShadingRay view = make_shading_ray(ctx, world_ray.direction);
-            const int i = batch.count++;
-            batch.ox[i] = ray.origin.x, batch.oy[i] = ray.origin.y, batch.oz[i] = ray.origin.z;
-            batch.dx[i] = ray.direction.x, batch.dy[i] = ray.direction.y, batch.dz[i] = ray.direction.z;
-            batch.t0[i] = float(t_enter), batch.t1[i] = float(t_exit);
-            batch.offset[i] = p.jitter ? pixel_jitter(px, py) : 0.5f;
-            batch.vx[i] = view.view_index.x, batch.vy[i] = view.view_index.y, batch.vz[i] = view.view_index.z;
-            batch.pixel[i] = py * p.width + px;
-          }
+      for (int bx = x0; bx < std::min(x0 + kTile, p.width); bx += 4) {
+        const int w = std::min(4, p.width - bx), h = std::min(4, p.height - by);
+        block_setup.setup(bx, by, &rays);
+        for (int k = 0; k < kSetupBlock; ++k) {
+          if ((k & 3) >= w || (k >> 2) >= h) continue;  // outside the image
+          double t_enter = rays.t_enter[k], t_exit = rays.t_exit[k];
+          if (!rays.hit[k] || !clip.narrow(rays.index_ray(k), rays.world_ray(k), &t_enter, &t_exit)) continue;
+          ++counters.rays;
+          const int px = bx + (k & 3), py = by + (k >> 2);
+          const int i = batch.count++;
+          batch.ox[i] = rays.ox[k], batch.oy[i] = rays.oy[k], batch.oz[i] = rays.oz[k];
+          batch.dx[i] = rays.dx[k], batch.dy[i] = rays.dy[k], batch.dz[i] = rays.dz[k];
+          batch.t0[i] = float(t_enter), batch.t1[i] = float(t_exit);
+          batch.offset[i] = p.jitter ? pixel_jitter(px, py) : 0.5f;
+          batch.vx[i] = rays.vx[k], batch.vy[i] = rays.vy[k], batch.vz[i] = rays.vz[k];
+          batch.pixel[i] = py * p.width + px;
+        }
+      }
     packet::BatchOut out;
     if (ctx.das_bounds) packet::march_das_bounded(scene, batch, &out);
     else if (is_das(p.mode)) packet::march_das(scene, batch, &out);

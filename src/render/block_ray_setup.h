@@ -1,0 +1,147 @@
+#pragma once
+// The packet core's ray set-up, one 4 x 4 pixel block at a time: Camera::ray, to_index (render.cpp),
+// intersect_box and make_shading_ray with the same double operations in the same order, so the
+// same floats come out, but with what is fixed for a frame (the camera's vectors, the inverse
+// direction matrix, the spacing) read once, nothing called out of line, and each step a loop
+// over the block's pixels with selects instead of branches, which the compiler can vectorise.
+// The per-ray path keeps the originals as the reference; the packet core's tests compare the
+// two paths' images bit for bit. No FMA: this file is built for the baseline target, where
+// nothing can be contracted.
+#include <cmath>
+#include <limits>
+
+#include "dasray/camera.h"
+#include "dasray/volume.h"
+#include "ray_context.h"
+
+namespace dasray {
+
+inline constexpr int kSetupBlock = 16;  // 4 x 4 pixels
+
+// One block's rays, lane k = pixel (bx + k % 4, by + k / 4).
+struct BlockRays {
+  double wox[kSetupBlock], woy[kSetupBlock], woz[kSetupBlock];  // world ray
+  double wdx[kSetupBlock], wdy[kSetupBlock], wdz[kSetupBlock];
+  float ox[kSetupBlock], oy[kSetupBlock], oz[kSetupBlock];  // index ray (to_index)
+  float dx[kSetupBlock], dy[kSetupBlock], dz[kSetupBlock];
+  double t_enter[kSetupBlock], t_exit[kSetupBlock];  // intersect_box with the frame's box
+  bool hit[kSetupBlock];
+  float vx[kSetupBlock], vy[kSetupBlock], vz[kSetupBlock];  // ShadingRay::view_index
+
+  Ray world_ray(int k) const { return {{wox[k], woy[k], woz[k]}, {wdx[k], wdy[k], wdz[k]}}; }
+  IndexRay index_ray(int k) const { return {{ox[k], oy[k], oz[k]}, {dx[k], dy[k], dz[k]}}; }
+};
+
+class BlockRaySetup {
+ public:
+  // `origin_mm` and `box`: the RayFrame's; `world_from_index_gradient`: RayContext's.
+  BlockRaySetup(const Camera& camera, const Volume& geometry, Vec3 origin_mm, const Box& box,
+                const Mat3& world_from_index_gradient)
+      : camera_(camera),
+        index_from_world_(geometry.direction().transposed()),
+        spacing_(geometry.spacing_mm()),
+        origin_mm_(origin_mm),
+        box_(box),
+        view_from_world_(world_from_index_gradient.transposed()) {}
+
+  // Sets up pixels [bx, bx + 4) x [by, by + 4); the caller drops those outside the image.
+  void setup(int bx, int by, BlockRays* r) const {
+    constexpr int n = kSetupBlock;
+    camera_rays(bx, by, r);
+    index_rays(r);
+    intersect(r);
+    const Mat3& m = view_from_world_;
+    for (int k = 0; k < n; ++k) {  // make_shading_ray
+      const double x = r->wdx[k], y = r->wdy[k], z = r->wdz[k];
+      r->vx[k] = float(m.m[0][0] * x + m.m[0][1] * y + m.m[0][2] * z);
+      r->vy[k] = float(m.m[1][0] * x + m.m[1][1] * y + m.m[1][2] * z);
+      r->vz[k] = float(m.m[2][0] * x + m.m[2][1] * y + m.m[2][2] * z);
+    }
+  }
+
+ private:
+  // Camera::ray.
+  void camera_rays(int bx, int by, BlockRays* r) const {
+    const Camera& c = camera_;
+    const double width = c.width(), height = c.height(), hw = c.half_width(), hh = c.half_height();
+    double u[kSetupBlock], v[kSetupBlock];
+    for (int k = 0; k < kSetupBlock; ++k) {
+      u[k] = ((bx + (k & 3) + 0.5) / width * 2.0 - 1.0) * hw;
+      v[k] = (1.0 - (by + (k >> 2) + 0.5) / height * 2.0) * hh;
+    }
+    const Vec3 e = c.eye(), f = c.forward(), rt = c.right(), up = c.up();
+    if (c.orthographic()) {
+      for (int k = 0; k < kSetupBlock; ++k) {
+        r->wox[k] = e.x + rt.x * u[k] + up.x * v[k];
+        r->woy[k] = e.y + rt.y * u[k] + up.y * v[k];
+        r->woz[k] = e.z + rt.z * u[k] + up.z * v[k];
+        r->wdx[k] = f.x, r->wdy[k] = f.y, r->wdz[k] = f.z;
+      }
+      return;
+    }
+    for (int k = 0; k < kSetupBlock; ++k) {  // normalize(forward + right u + up v)
+      const double ax = f.x + rt.x * u[k] + up.x * v[k];
+      const double ay = f.y + rt.y * u[k] + up.y * v[k];
+      const double az = f.z + rt.z * u[k] + up.z * v[k];
+      const double len = std::sqrt(ax * ax + ay * ay + az * az);
+      const bool ok = len > 0;
+      r->wox[k] = e.x, r->woy[k] = e.y, r->woz[k] = e.z;
+      r->wdx[k] = ok ? ax / len : 0.0, r->wdy[k] = ok ? ay / len : 0.0, r->wdz[k] = ok ? az / len : 0.0;
+    }
+  }
+
+  // to_index: div(index_from_world * (origin - origin_mm), spacing), then to float.
+  void index_rays(BlockRays* r) const {
+    constexpr int n = kSetupBlock;
+    const Mat3& m = index_from_world_;
+    const Vec3 s = spacing_, c = origin_mm_;
+    for (int k = 0; k < n; ++k) {
+      const double x = r->wox[k] - c.x, y = r->woy[k] - c.y, z = r->woz[k] - c.z;
+      r->ox[k] = float((m.m[0][0] * x + m.m[0][1] * y + m.m[0][2] * z) / s.x);
+      r->oy[k] = float((m.m[1][0] * x + m.m[1][1] * y + m.m[1][2] * z) / s.y);
+      r->oz[k] = float((m.m[2][0] * x + m.m[2][1] * y + m.m[2][2] * z) / s.z);
+      const double dx = r->wdx[k], dy = r->wdy[k], dz = r->wdz[k];
+      r->dx[k] = float((m.m[0][0] * dx + m.m[0][1] * dy + m.m[0][2] * dz) / s.x);
+      r->dy[k] = float((m.m[1][0] * dx + m.m[1][1] * dy + m.m[1][2] * dz) / s.y);
+      r->dz[k] = float((m.m[2][0] * dx + m.m[2][1] * dy + m.m[2][2] * dz) / s.z);
+    }
+  }
+
+  // intersect_box of the index ray (in double) with the frame's box: the slab test with the
+  // branches as selects (a zero direction tests containment and leaves t0, t1; the swap
+  // happens only where near > far, as std::swap under that test does, NaN included).
+  void intersect(BlockRays* r) const {
+    constexpr int n = kSetupBlock;
+    double t0[kSetupBlock], t1[kSetupBlock];
+    bool miss[kSetupBlock];
+    for (int k = 0; k < n; ++k) t0[k] = 0.0, t1[k] = std::numeric_limits<double>::infinity(), miss[k] = false;
+    const float* const origin[3] = {r->ox, r->oy, r->oz};
+    const float* const direction[3] = {r->dx, r->dy, r->dz};
+    for (int axis = 0; axis < 3; ++axis) {
+      const double lo = box_.lo[axis], hi = box_.hi[axis];
+      for (int k = 0; k < n; ++k) {
+        const double o = origin[axis][k], d = direction[axis][k];
+        const bool parallel = d == 0.0;
+        const double inv = 1.0 / d;
+        const double a = (lo - o) * inv, b = (hi - o) * inv;
+        const bool swap = a > b;
+        const double near = swap ? b : a, far = swap ? a : b;
+        miss[k] = miss[k] || (parallel && (o < lo || o > hi));
+        t0[k] = parallel || !(t0[k] < near) ? t0[k] : near;  // std::max(t0, near)
+        t1[k] = parallel || !(far < t1[k]) ? t1[k] : far;    // std::min(t1, far)
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      r->hit[k] = !miss[k] && t1[k] >= t0[k];
+      r->t_enter[k] = t0[k], r->t_exit[k] = t1[k];
+    }
+  }
+
+  const Camera& camera_;
+  Mat3 index_from_world_;
+  Vec3 spacing_, origin_mm_;
+  Box box_;
+  Mat3 view_from_world_;
+};
+
+}  // namespace dasray
