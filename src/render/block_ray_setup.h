@@ -9,6 +9,9 @@
 // nothing can be contracted.
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "dasray/camera.h"
 #include "dasray/volume.h"
@@ -79,15 +82,31 @@ class BlockRaySetup {
       }
       return;
     }
+    double ax[kSetupBlock], ay[kSetupBlock], az[kSetupBlock], len[kSetupBlock];
     for (int k = 0; k < kSetupBlock; ++k) {  // normalize(forward + right u + up v)
-      const double ax = f.x + rt.x * u[k] + up.x * v[k];
-      const double ay = f.y + rt.y * u[k] + up.y * v[k];
-      const double az = f.z + rt.z * u[k] + up.z * v[k];
-      const double len = std::sqrt(ax * ax + ay * ay + az * az);
-      const bool ok = len > 0;
-      r->wox[k] = e.x, r->woy[k] = e.y, r->woz[k] = e.z;
-      r->wdx[k] = ok ? ax / len : 0.0, r->wdy[k] = ok ? ay / len : 0.0, r->wdz[k] = ok ? az / len : 0.0;
+      ax[k] = f.x + rt.x * u[k] + up.x * v[k];
+      ay[k] = f.y + rt.y * u[k] + up.y * v[k];
+      az[k] = f.z + rt.z * u[k] + up.z * v[k];
+      len[k] = ax[k] * ax[k] + ay[k] * ay[k] + az[k] * az[k];
     }
+    square_roots(len);
+    for (int k = 0; k < kSetupBlock; ++k) {
+      // Divided unconditionally, then selected: a division inside the select would stay scalar.
+      const double qx = ax[k] / len[k], qy = ay[k] / len[k], qz = az[k] / len[k];
+      const bool ok = len[k] > 0;
+      r->wox[k] = e.x, r->woy[k] = e.y, r->woz[k] = e.z;
+      r->wdx[k] = ok ? qx : 0.0, r->wdy[k] = ok ? qy : 0.0, r->wdz[k] = ok ? qz : 0.0;
+    }
+  }
+
+  // std::sqrt in place. Without -fno-math-errno the compiler keeps std::sqrt scalar (it may set
+  // errno), so on x86 the lanes go through SSE2's sqrtpd; both are IEEE correctly rounded.
+  static void square_roots(double* x) {
+#if defined(__SSE2__)
+    for (int k = 0; k < kSetupBlock; k += 2) _mm_storeu_pd(x + k, _mm_sqrt_pd(_mm_loadu_pd(x + k)));
+#else
+    for (int k = 0; k < kSetupBlock; ++k) x[k] = std::sqrt(x[k]);
+#endif
   }
 
   // to_index: div(index_from_world * (origin - origin_mm), spacing), then to float.
