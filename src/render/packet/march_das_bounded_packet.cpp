@@ -122,10 +122,7 @@ class BoundedControl {
   }
 
  private:
-  IndexRay ray(int l) const {
-    const BoundedLanes& s = *s_;
-    return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
-  }
+  IndexRay ray(int l) const { return lane_ray(*s_, l); }
   ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
   Vec3f surface_gradient(int l, float t) const {
     return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};

@@ -53,10 +53,7 @@ class DasControl {
   DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next)
       : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next) {}
 
-  IndexRay ray(int l) const {
-    const DasLanes& s = *s_;
-    return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
-  }
+  IndexRay ray(int l) const { return lane_ray(*s_, l); }
   float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
 
   // Brings lane l to a step it must take (finishing rays and taking the tile's next ones);

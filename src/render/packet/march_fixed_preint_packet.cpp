@@ -112,10 +112,7 @@ class PreintControl {
   }
 
  private:
-  IndexRay ray(int l) const {
-    const PreintLanes& s = *s_;
-    return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
-  }
+  IndexRay ray(int l) const { return lane_ray(*s_, l); }
   float position(int l, std::int64_t k) const {
     const PreintLanes& s = *s_;
     const float seg_start = s.t0[l] + static_cast<float>(k) * dt_;

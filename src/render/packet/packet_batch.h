@@ -48,13 +48,19 @@ void take_ray_path(const RayBatch& batch, int i, int l, Lanes* s) {
   s->vx[l] = batch.vx[i], s->vy[l] = batch.vy[i], s->vz[l] = batch.vz[i];
 }
 
+// Lane l's index-space ray, from the same ox..dz fields.
+template <class Lanes>
+IndexRay lane_ray(const Lanes& s, int l) {
+  return {{s.ox[l], s.oy[l], s.oz[l]}, {s.dx[l], s.dy[l], s.dz[l]}};
+}
+
 // take_ray_path() plus the fixed-step lattice's t0 and offset and the per-lane RayInverse
 // (ix, iy, iz) of the cell walk.
 template <class Lanes>
 void take_ray(const RayBatch& batch, int i, int l, Lanes* s) {
   take_ray_path(batch, i, l, s);
   s->t0[l] = batch.t0[i], s->off[l] = batch.offset[i];
-  const RayInverse inverse(IndexRay{{s->ox[l], s->oy[l], s->oz[l]}, {s->dx[l], s->dy[l], s->dz[l]}});
+  const RayInverse inverse(lane_ray(*s, l));
   s->ix[l] = inverse.inv.x, s->iy[l] = inverse.inv.y, s->iz[l] = inverse.inv.z;
 }
 
