@@ -15,9 +15,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "dasray/io.h"
 #include "dasray/octant_ranges.h"
-#include "dasray/phantom.h"
+#include "bench_volume.h"
 #include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 
@@ -29,14 +28,7 @@ namespace {
 // timed frame, as a viewer keeps them.
 const PreparedVolume& scene() {
   static const PreparedVolume s = [] {
-    Volume volume;
-    if (const char* path = std::getenv("DASRAY_BENCH_VOLUME")) {
-      volume = read_volume(path);
-    } else {
-      std::fprintf(stderr, "frame_bench: DASRAY_BENCH_VOLUME not set; using the 256^3 Shepp-Logan phantom\n");
-      volume = make_shepp_logan(256);
-    }
-    PreparedVolume prepared(std::move(volume));
+    PreparedVolume prepared(bench_volume("frame_bench"));
     prepared.gradients(GradientFormat::exact);
     prepared.gradients(GradientFormat::compact);
     prepared.macrocells();

@@ -8,8 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "dasray/io.h"
-#include "dasray/phantom.h"
+#include "bench_volume.h"
 #include "dasray/prepared_volume.h"
 #include "dasray/render.h"
 #include "dasray/surface_pick.h"
@@ -21,14 +20,7 @@ namespace {
 
 const PreparedVolume& scene() {
   static const PreparedVolume s = [] {
-    Volume volume;
-    if (const char* path = std::getenv("DASRAY_BENCH_VOLUME")) {
-      volume = read_volume(path);
-    } else {
-      std::fprintf(stderr, "pick_bench: DASRAY_BENCH_VOLUME not set; using the 256^3 Shepp-Logan phantom\n");
-      volume = make_shepp_logan(256);
-    }
-    PreparedVolume prepared(std::move(volume));
+    PreparedVolume prepared(bench_volume("pick_bench"));
     prepared.gradients(GradientFormat::compact);
     prepared.macrocells();
     return prepared;
