@@ -5,7 +5,8 @@
 // Shepp–Logan phantom with a visible note.
 //
 // Counters: samples_per_core_s divides the real samples by the process CPU time, so it is
-// the per-core throughput even on a shared machine; real time per frame is the frame time.
+// the per-core throughput even on a shared machine; real time per frame is the frame time;
+// bisections_per_frame counts Algorithm 1's field evaluations at crossings.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -64,7 +65,7 @@ void BM_Frame(benchmark::State& state) {
   if (state.range(5) == 3 && !set_packet_target("avx2")) state.SkipWithError("no AVX2");
   p.shade_from_table = state.range(6) != 0;
   p.exact_gradients = state.range(6) != 2;  // DAS steps with the exact table when not shading from one
-  std::int64_t samples = 0, frames = 0, lane_steps = 0, busy_lane_steps = 0;
+  std::int64_t bisections = 0, samples = 0, frames = 0, lane_steps = 0, busy_lane_steps = 0;
   double cpu = 0;
   std::vector<double> frame_ms;
   for (auto _ : state) {
@@ -76,6 +77,7 @@ void BM_Frame(benchmark::State& state) {
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
     cpu += process_cpu_seconds() - c0;
     samples += r.stats.samples;
+    bisections += r.stats.bisection_iterations;
     lane_steps += r.stats.packet_lane_steps;
     busy_lane_steps += r.stats.packet_busy_lane_steps;
     ++frames;
@@ -85,6 +87,7 @@ void BM_Frame(benchmark::State& state) {
   set_packet_target("auto");
   state.counters["lane_use"] = lane_steps > 0 ? double(busy_lane_steps) / double(lane_steps) : 0.0;
   state.counters["samples_per_core_s"] = cpu > 0 ? double(samples) / cpu : 0.0;
+  state.counters["bisections_per_frame"] = double(bisections) / double(frames);
   state.counters["samples_per_frame"] = double(samples) / double(frames);
   std::sort(frame_ms.begin(), frame_ms.end());
   state.counters["median_ms"] = frame_ms[frame_ms.size() / 2];

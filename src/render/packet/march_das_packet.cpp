@@ -8,9 +8,11 @@
 // the material cap, the next position, its value (four pair gathers) and nearest gradient,
 // and the piece up to it (classification, optical depth, Blinn-Phong from the gradient
 // table, "over"). Per lane in scalar code, only for the lanes a mask names: entering,
-// finishing and taking the next ray, the length-corrected opacity (std::exp, as march_das),
-// and the rare steps that bracket a crossing (Algorithm 1 and the two pieces it splits the
-// step into).
+// finishing, resuming and taking the next ray, and the length-corrected opacity (std::exp, as
+// march_das). A step that brackets a crossing hands its ray on (das-iso: hit_queue-inl.h;
+// composite: suspended, das_crossings-inl.h), and the crossings are refined (Algorithm 1) and
+// drawn W at a time in lanes too.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -30,38 +32,36 @@
 
 #include "render/packet/packet_ops-inl.h"
 #include "render/packet/cell_walk-inl.h"
+#include "render/packet/das_crossings-inl.h"
+#include "render/packet/hit_queue-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
 namespace HWY_NAMESPACE {
 
-struct DasLanes {
-  alignas(64) int ray[kMaxLanes], done[kMaxLanes], opaque[kMaxLanes];
-  alignas(64) int parked[kMaxLanes];  // no ray and none left in the tile: never settled again
-  alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
-  alignas(64) float t1[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
-  alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
-  alignas(64) float cell_end[kMaxLanes], jump[kMaxLanes];  // jump: a step floor to an empty cell's exit
-  alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes], depth[kMaxLanes];
-  alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
-};
-
 template <class T>
 class DasControl {
  public:
-  // `next` is the tile's next ray, shared by the packets that march the tile together.
-  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next)
-      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next) {}
+  // `next` is the tile's next ray, `slots` its suspended composite rays, `hits` its das-iso
+  // hits: all three shared by the packets that march the tile together.
+  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next, DasSlots* slots,
+             HitQueue* hits)
+      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next), slots_(slots),
+        hits_(hits) {}
 
   IndexRay ray(int l) const { return lane_ray(*s_, l); }
   float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
 
-  // Brings lane l to a step it must take (finishing rays and taking the tile's next ones);
-  // march_das's macrocell walk before the step is the caller's, in lanes.
+  // Brings lane l to a step it must take (finishing rays, resuming refined ones and taking the
+  // tile's next ones); march_das's macrocell walk before the step is the caller's, in lanes.
   void settle(int l) {
     DasLanes& s = *s_;
     for (;;) {
       if (s.ray[l] < 0) {
+        if (slots_->ready_count > 0) {
+          slots_->resume(s_, l);
+          continue;
+        }
         if (*next_ >= batch_.count) return idle(l);
         load(l, (*next_)++);
         continue;
@@ -74,46 +74,17 @@ class DasControl {
     }
   }
 
-  // A step whose ends bracket the isovalue: Algorithm 1, then das-iso's surface or the two
-  // pieces the crossing splits the step into.
-  void cross(int l, float tn, float vn) {
-    DasLanes& s = *s_;
-    const float iso = ctx_.isovalue;
-    const float t = s.t[l], v = s.v[l];
-    const auto f = [&](float x) { return value(l, x) - iso; };
-    const Crossing c = bisect_crossing(f, t, v - iso, tn, vn - iso, ctx_.das_epsilon_mm, ctx_.das_max_iterations);
-    out_->bisection_iterations += c.iterations;
-    if (sc_.first_hit) {
-      s.depth[l] = c.t;
-      s.done[l] = 1;
-      const Rgba lit = shade(ctx_, ctx_.iso_color, surface_gradient(l, c.t), view(l));
-      s.r[l] = lit.r, s.g[l] = lit.g, s.b[l] = lit.b, s.a[l] = 1.0f;
-      s.opaque[l] = 1;
-      return;
-    }
-    piece(l, t, c.t - t, ctx_.table->index(v));
-    if (!s.done[l]) piece(l, c.t, tn - c.t, ctx_.table->index(vn));
+  // A step from (t, v) to the lane's (t, v) now that brackets the isovalue: das-iso's first hit
+  // waits in `hits`, a composite ray in `slots` (das_crossings-inl.h); the lane is free.
+  void cross(int l, float t, float v) {
+    if (sc_.first_hit) hits_->push(s_, l, t, v - ctx_.isovalue, s_->t[l], s_->v[l] - ctx_.isovalue);
+    else slots_->suspend(s_, l, t, v);
   }
 
   // march_das's length-corrected opacity of a piece.
   float piece_alpha(float sigma, float length) const { return (1.0f - std::exp(-sigma * length / ctx_.voxel_mm)) * 1.0f; }
 
  private:
-  ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
-  Vec3f surface_gradient(int l, float t) const {
-    return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};
-  }
-  // add_piece and the drawing of it, for one lane.
-  void piece(int l, float t_piece, float length, std::uint32_t e) {
-    DasLanes& s = *s_;
-    const Rgba& entry = ctx_.table->entries[e];
-    s.tau[l] += entry.a * length;  // optical_depth_mm without a depth weight
-    if (s.tau[l] >= ctx_.termination_depth_mm) s.done[l] = s.opaque[l] = 1;
-    if (entry.a <= 0.0f || length <= 0.0f) return;
-    Rgba acc{s.r[l], s.g[l], s.b[l], s.a[l]};
-    composite_over(&acc, shade(ctx_, entry, surface_gradient(l, t_piece), view(l)), piece_alpha(entry.a, length));
-    s.r[l] = acc.r, s.g[l] = acc.g, s.b[l] = acc.b, s.a[l] = acc.a;
-  }
   void load(int l, int i) {
     DasLanes& s = *s_;
     s.ray[l] = i;
@@ -150,6 +121,8 @@ class DasControl {
   BatchOut* out_;
   DasLanes* s_;
   int* next_;
+  DasSlots* slots_;
+  HitQueue* hits_;
 };
 
 // das_step() (eq. 8-9) for a vector, its rules applied from the weakest to the strongest.
@@ -258,19 +231,26 @@ class DasStepper {
         composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
       }
     }
-    if (!hn::AllFalse(df, crossing)) {
-      alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes];
-      hn::Store(tn, df, tn_l);
-      hn::Store(vn, df, vn_l);
-      for_each_lane(df, crossing, [&](int l) { control.cross(l, tn_l[l], vn_l[l]); });
-    }
-    // Advance every busy lane (a finished das-iso lane is not read again).
+    // Advance every busy lane, then hand the crossing ones' rays on to be refined in lanes.
     hn::Store(hn::IfThenElse(busy, tn, t), df, s.t);
     hn::Store(hn::IfThenElse(busy, vn, v), df, s.v);
     hn::Store(hn::IfThenElse(busy, gn.x, hn::Load(df, s.gx)), df, s.gx);
     hn::Store(hn::IfThenElse(busy, gn.y, hn::Load(df, s.gy)), df, s.gy);
     hn::Store(hn::IfThenElse(busy, gn.z, hn::Load(df, s.gz)), df, s.gz);
+    if (!hn::AllFalse(df, crossing)) {
+      alignas(64) float t_l[kMaxLanes], v_l[kMaxLanes];
+      hn::Store(t, df, t_l);
+      hn::Store(v, df, v_l);
+      for_each_lane(df, crossing, [&](int l) { control.cross(l, t_l[l], v_l[l]); });
+    }
     return true;
+  }
+
+  // The last n (<= W) of the suspended rays' crossings, refined and drawn (das_crossings-inl.h).
+  void refine_crossings(DasSlots* slots, int n) const { refine_das_crossings<T>(sc_, grid_, shader_, n, slots, out_); }
+  // das-iso's queued first hits (hit_queue-inl.h).
+  void refine_first_hits(HitQueue* hits) const {
+    refine_hits<T>(sc_, grid_, sc_.shaded, ctx_.das_epsilon_mm, ctx_.das_max_iterations, hits, out_);
   }
 
  private:
@@ -319,10 +299,12 @@ template <class T>
 void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(DF()));
   DasLanes lanes[kDasPackets];
+  DasSlots slots;
+  HitQueue hits;
   int next = 0;
   std::optional<DasControl<T>> control[kDasPackets];
   for (int q = 0; q < kDasPackets; ++q) {
-    control[q].emplace(sc, batch, out, &lanes[q], &next);
+    control[q].emplace(sc, batch, out, &lanes[q], &next, &slots, &hits);
     for (int l = 0; l < W; ++l) {
       lanes[q].ray[l] = -1;
       lanes[q].done[l] = lanes[q].parked[l] = 0;
@@ -334,12 +316,27 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     out->depth_mm[i] = INFINITY;
   }
   const DasStepper<T> stepper(sc, out);
-  int busy = kDasPackets;
   bool running[kDasPackets];
   for (bool& r : running) r = true;
-  while (busy > 0)
+  for (;;) {
+    bool any = false;
     for (int q = 0; q < kDasPackets; ++q)
-      if (running[q] && !(running[q] = stepper.step(lanes[q], *control[q]))) --busy;
+      if (running[q]) any |= running[q] = stepper.step(lanes[q], *control[q]);
+    // Suspended rays' crossings W at a time, and the rest once no lane has a ray; the rays
+    // they leave ready wake the parked lanes.
+    if (slots.pending_count < W && (any || slots.pending_count == 0)) {
+      if (!any) break;
+      continue;
+    }
+    while (slots.pending_count >= W || (!any && slots.pending_count > 0))
+      stepper.refine_crossings(&slots, std::min(W, slots.pending_count));
+    if (slots.ready_count == 0) continue;
+    for (int q = 0; q < kDasPackets; ++q) {
+      running[q] = true;
+      for (int l = 0; l < W; ++l) lanes[q].parked[l] = 0;
+    }
+  }
+  if (hits.count > 0) stepper.refine_first_hits(&hits);
 }
 
 void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {

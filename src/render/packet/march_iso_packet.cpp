@@ -21,6 +21,7 @@
 
 #include "render/packet/packet_ops-inl.h"
 #include "render/packet/cell_walk-inl.h"
+#include "render/packet/hit_queue-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
@@ -39,21 +40,10 @@ struct IsoLanes {
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
-// The crossings met but not yet refined: each ray's bracket (ta, fa) .. (tb, fb), at most one
-// a ray, with its path; kMaxLanes of zero padding so the last W-wide load stays inside.
-struct IsoHits {
-  int count = 0;
-  alignas(64) int ray[kMaxRays + kMaxLanes];
-  alignas(64) float ox[kMaxRays + kMaxLanes], oy[kMaxRays + kMaxLanes], oz[kMaxRays + kMaxLanes];
-  alignas(64) float dx[kMaxRays + kMaxLanes], dy[kMaxRays + kMaxLanes], dz[kMaxRays + kMaxLanes];
-  alignas(64) float vx[kMaxRays + kMaxLanes], vy[kMaxRays + kMaxLanes], vz[kMaxRays + kMaxLanes];
-  alignas(64) float ta[kMaxRays + kMaxLanes], fa[kMaxRays + kMaxLanes], tb[kMaxRays + kMaxLanes], fb[kMaxRays + kMaxLanes];
-};
-
 template <class T>
 class IsoControl {
  public:
-  IsoControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, IsoLanes* s, IsoHits* hits)
+  IsoControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, IsoLanes* s, HitQueue* hits)
       : ctx_(*sc.ctx), batch_(batch), out_(out), s_(s), hits_(hits) {}
 
   // Brings lane l to a ray with samples left (finishing the rays that ran out, taking the
@@ -70,17 +60,7 @@ class IsoControl {
 
   // The crossing bracketed by the lane's last sample and (t, f) joins the queue refine_hits
   // works through; the lane's ray is done.
-  void hit(int l, float t, float f) {
-    IsoLanes& s = *s_;
-    IsoHits& h = *hits_;
-    const int q = h.count++;
-    h.ray[q] = s.ray[l];
-    h.ox[q] = s.ox[l], h.oy[q] = s.oy[l], h.oz[q] = s.oz[l];
-    h.dx[q] = s.dx[l], h.dy[q] = s.dy[l], h.dz[q] = s.dz[l];
-    h.vx[q] = s.vx[l], h.vy[q] = s.vy[l], h.vz[q] = s.vz[l];
-    h.ta[q] = s.t_prev[l], h.fa[q] = s.f_prev[l], h.tb[q] = t, h.fb[q] = f;
-    s.ray[l] = -1;
-  }
+  void hit(int l, float t, float f) { hits_->push(s_, l, s_->t_prev[l], s_->f_prev[l], t, f); }
 
  private:
   void load(int l, int i) {
@@ -111,72 +91,9 @@ class IsoControl {
   const RayBatch& batch_;
   BatchOut* out_;
   IsoLanes* s_;
-  IsoHits* hits_;
+  HitQueue* hits_;
   int next_ = 0;
 };
-
-// refine_crossing for W queued crossings at once: bisect_crossing with epsilon 0 (a lane
-// halves while tb - ta >= 0, at most max_iterations times), then the linear placement in the
-// last bracket, in its operation order; then the hit shaded as march_iso shades it.
-template <class T>
-void RefineHits(const FixedScene& sc, const Grid& grid, IsoHits* hits, BatchOut* out) {
-  const DF df;
-  const DI di;
-  const int W = static_cast<int>(hn::Lanes(df));
-  const RayContext& ctx = *sc.ctx;
-  const Shader shader(ctx);
-  const bool shaded = ctx.shading.enabled;  // then the grid has the shading table (packet_scene_for)
-  IsoHits& h = *hits;
-  for (int q = h.count; q < h.count + W; ++q) {  // padding lanes: a still ray at voxel 0
-    h.ray[q] = -1;
-    h.ox[q] = h.oy[q] = h.oz[q] = h.dx[q] = h.dy[q] = h.dz[q] = h.vx[q] = h.vy[q] = h.vz[q] = 0.0f;
-    h.ta[q] = h.fa[q] = h.tb[q] = h.fb[q] = 0.0f;
-  }
-  const VF zero = hn::Zero(df), half = hn::Set(df, 0.5f), iso = hn::Set(df, ctx.isovalue);
-  alignas(64) float t_l[kMaxLanes], r_l[kMaxLanes], g_l[kMaxLanes], b_l[kMaxLanes];
-  alignas(64) std::int32_t it_l[kMaxLanes];
-  for (int base = 0; base < h.count; base += W) {
-    const VF o[3] = {hn::Load(df, h.ox + base), hn::Load(df, h.oy + base), hn::Load(df, h.oz + base)};
-    const VF d[3] = {hn::Load(df, h.dx + base), hn::Load(df, h.dy + base), hn::Load(df, h.dz + base)};
-    const auto at = [&](VF t) {
-      return grid.locate(hn::Add(o[0], hn::Mul(d[0], t)), hn::Add(o[1], hn::Mul(d[1], t)), hn::Add(o[2], hn::Mul(d[2], t)));
-    };
-    VF ta = hn::Load(df, h.ta + base), fa = hn::Load(df, h.fa + base);
-    VF tb = hn::Load(df, h.tb + base), fb = hn::Load(df, h.fb + base);
-    VI it = hn::Zero(di);
-    for (int i = 0; i < ctx.iso_refine_iterations; ++i) {
-      const MF halving = hn::Ge(hn::Sub(tb, ta), zero);
-      if (hn::AllFalse(df, halving)) break;
-      const VF tm = hn::Mul(half, hn::Add(ta, tb));
-      const VF fm = hn::Sub(grid.value<T>(at(tm)), iso);
-      it = hn::IfThenElse(hn::RebindMask(di, halving), hn::Add(it, hn::Set(di, 1)), it);
-      const MF same = hn::Not(hn::Xor(hn::Lt(fm, zero), hn::Lt(fa, zero)));
-      const MF to_a = hn::And(halving, same), to_b = hn::AndNot(same, halving);
-      ta = hn::IfThenElse(to_a, tm, ta), fa = hn::IfThenElse(to_a, fm, fa);
-      tb = hn::IfThenElse(to_b, tm, tb), fb = hn::IfThenElse(to_b, fm, fb);
-    }
-    const VF denom = hn::Sub(fb, fa);
-    const VF placed = hn::Add(ta, hn::Mul(hn::Sub(tb, ta), hn::Div(hn::Neg(fa), denom)));
-    const VF t = hn::IfThenElse(hn::Ne(denom, zero), placed, hn::Mul(half, hn::Add(ta, tb)));
-    VF r = hn::Set(df, ctx.iso_color.r), g = hn::Set(df, ctx.iso_color.g), b = hn::Set(df, ctx.iso_color.b);
-    if (shaded)
-      shader.shade(grid.gradient(at(t)), hn::Load(df, h.vx + base), hn::Load(df, h.vy + base), hn::Load(df, h.vz + base),
-                   &r, &g, &b);
-    hn::Store(t, df, t_l);
-    hn::Store(r, df, r_l);
-    hn::Store(g, df, g_l);
-    hn::Store(b, df, b_l);
-    hn::Store(it, di, it_l);
-    for (int l = 0; l < W && base + l < h.count; ++l) {
-      const int i = h.ray[base + l];
-      out->r[i] = r_l[l], out->g[i] = g_l[l], out->b[i] = b_l[l], out->a[i] = 1.0f;
-      out->depth_mm[i] = t_l[l];
-      out->bisection_iterations += it_l[l];
-      ++out->terminated_early;
-    }
-  }
-  h.count = 0;
-}
 
 template <class T>
 void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
@@ -185,7 +102,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(df));
   const RayContext& ctx = *sc.ctx;
   IsoLanes s{};
-  IsoHits hits;
+  HitQueue hits;
   IsoControl<T> control(sc, batch, out, &s, &hits);
   for (int l = 0; l < W; ++l) s.ray[l] = -1;
   for (int i = 0; i < batch.count; ++i) {
@@ -262,7 +179,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
         if (hit_l[l]) control.hit(l, t_l[l], f_l[l]);
     }
   }
-  RefineHits<T>(sc, grid, &hits, out);
+  refine_hits<T>(sc, grid, ctx.shading.enabled, 0.0f, ctx.iso_refine_iterations, &hits, out);
 }
 
 void MarchIso(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {

@@ -87,7 +87,7 @@ struct FixedScene {
   const RayContext* ctx = nullptr;
   bool mip = false;  // march_mip instead of march_fixed
   // DAS: `gradients` is the step table (always set), `shaded` says whether to shade from it;
-  // the volume serves the scalar bisection of the rare lanes that meet a crossing.
+  // the volume serves the scalar samples of single lanes (a new ray's first, the bounded rule's crossings).
   bool shaded = false;
   bool first_hit = false;  // das-iso
   const Volume* volume = nullptr;
@@ -106,8 +106,8 @@ const char* target_name();
 bool force_target(const char* name);
 
 // Marches every ray of `batch` with DAS (march_das with the nearest step gradient, no
-// distance weights): each lane predicts its own steps (eq. 8-9), the lanes that meet a
-// crossing refine it (Algorithm 1) in scalar code, the others composite in SIMD.
+// distance weights): each lane predicts its own steps (eq. 8-9) and composites in SIMD; the
+// crossings its rays meet are refined (Algorithm 1) and drawn W at a time in lanes.
 void march_das(const FixedScene& scene, const RayBatch& batch, BatchOut* out);
 
 // march_iso for every ray of `batch`: lattice steps and the macrocell walk in lanes, the
