@@ -28,6 +28,7 @@ namespace HWY_NAMESPACE {
 struct DasLanes {
   alignas(64) int ray[kMaxLanes], done[kMaxLanes], opaque[kMaxLanes];
   alignas(64) int parked[kMaxLanes];  // no ray and none left in the tile: never settled again
+  alignas(64) int fresh[kMaxLanes];   // a new ray: its next step samples its first position
   alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
   alignas(64) float t1[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
@@ -85,7 +86,7 @@ struct DasSlots {
     const int i = ready[--ready_count];
     copy_das_ray(*this, i, s, l);
     s->ray[l] = i;
-    s->done[l] = s->opaque[l] = 0;
+    s->done[l] = s->opaque[l] = s->fresh[l] = 0;
   }
 };
 

@@ -19,7 +19,6 @@
 #include "packet_batch.h"
 #include "../empty_space.h"
 #include "../march.h"
-#include "../shading.h"
 #include "dasray/das.h"
 
 #ifndef HWY_DISABLED_TARGETS
@@ -39,18 +38,15 @@ HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
 namespace HWY_NAMESPACE {
 
-template <class T>
 class DasControl {
  public:
   // `next` is the tile's next ray, `slots` its suspended composite rays, `hits` its das-iso
   // hits: all three shared by the packets that march the tile together.
   DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next, DasSlots* slots,
              HitQueue* hits)
-      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next), slots_(slots),
-        hits_(hits) {}
+      : ctx_(*sc.ctx), sc_(sc), batch_(batch), out_(out), s_(s), next_(next), slots_(slots), hits_(hits) {}
 
   IndexRay ray(int l) const { return lane_ray(*s_, l); }
-  float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
 
   // Brings lane l to a step it must take (finishing rays, resuming refined ones and taking the
   // tile's next ones); march_das's macrocell walk before the step is the caller's, in lanes.
@@ -92,9 +88,8 @@ class DasControl {
     const RayInverse inverse(ray(l));
     s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
     s.t[l] = min_of(batch_.t0[i] + batch_.offset[i] * ctx_.das_d1_mm, s.t1[l]);
-    s.v[l] = value(l, s.t[l]);
-    const Vec3f g = sc_.gradient_table->nearest(ray(l).at(s.t[l]));
-    s.gx[l] = g.x, s.gy[l] = g.y, s.gz[l] = g.z;
+    s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
+    s.fresh[l] = -1;  // the first sample, at t, is the lane's next vector step
     ++out_->samples;
     s.done[l] = s.opaque[l] = 0;
     s.cell_end[l] = -INFINITY;
@@ -108,6 +103,7 @@ class DasControl {
     s.ray[l] = -1;
     s.done[l] = 0;
     s.parked[l] = -1;
+    s.fresh[l] = 0;
     s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
     s.t[l] = s.t1[l] = s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
     s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
@@ -116,7 +112,6 @@ class DasControl {
 
   const RayContext& ctx_;
   const FixedScene& sc_;
-  GridView<T> grid_;
   const RayBatch& batch_;
   BatchOut* out_;
   DasLanes* s_;
@@ -154,7 +149,7 @@ class DasStepper {
     term_ = hn::Set(df, ctx_.termination_depth_mm);
   }
 
-  HWY_INLINE bool step(DasLanes& s, DasControl<T>& control) const {
+  HWY_INLINE bool step(DasLanes& s, DasControl& control) const {
     const DF df;
     const DI di;
     const int W = static_cast<int>(hn::Lanes(df));
@@ -174,8 +169,12 @@ class DasStepper {
     }
     const MF busy = hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di))));
     if (hn::AllFalse(df, busy)) return false;
+    // A fresh lane (a new ray) samples its first position, t itself: its value and step
+    // gradient come with the other lanes' next samples instead of scalar ones at the refill.
+    const MF fresh = hn::RebindMask(df, hn::Ne(hn::Load(di, s.fresh), hn::Zero(di)));
+    hn::Store(hn::Zero(di), di, s.fresh);
     const std::size_t busy_count = hn::CountTrue(df, busy);
-    out_->samples += static_cast<std::int64_t>(busy_count);
+    out_->samples += static_cast<std::int64_t>(busy_count - hn::CountTrue(df, fresh));  // load() counts the first
     out_->lane_steps += W;
     out_->busy_lane_steps += static_cast<std::int64_t>(busy_count);
 
@@ -195,17 +194,17 @@ class DasStepper {
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
     // The next sample: its value and the gradient of the step after, fetched together.
-    const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
+    const VF tn = hn::IfThenElse(fresh, t, hn::Min(hn::Add(t, step), hn::Load(df, s.t1)));
     const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
     const Cell cell_n = grid_.locate(pnx, pny, pnz);
     const VF vn = grid_.template value<T>(cell_n);
     const Gradient gn = grid_.nearest_gradient(pnx, pny, pnz);
-    const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
+    const MF crossing = hn::AndNot(fresh, hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso))));
     if (sc_.shaded) grid_.prefetch_gradient(cell_n);  // the next step shades at pn
 
     if (!sc_.first_hit) {
       // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.
-      const MF plain = hn::AndNot(crossing, busy);
+      const MF plain = hn::AndNot(hn::Or(crossing, fresh), busy);
       const VF len = hn::Sub(tn, t);
       const VF tau_old = hn::Load(df, s.tau);
       const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
@@ -302,12 +301,12 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   DasSlots slots;
   HitQueue hits;
   int next = 0;
-  std::optional<DasControl<T>> control[kDasPackets];
+  std::optional<DasControl> control[kDasPackets];
   for (int q = 0; q < kDasPackets; ++q) {
     control[q].emplace(sc, batch, out, &lanes[q], &next, &slots, &hits);
     for (int l = 0; l < W; ++l) {
       lanes[q].ray[l] = -1;
-      lanes[q].done[l] = lanes[q].parked[l] = 0;
+      lanes[q].done[l] = lanes[q].parked[l] = lanes[q].fresh[l] = 0;
       lanes[q].t[l] = lanes[q].t1[l] = 0.0f;
     }
   }
