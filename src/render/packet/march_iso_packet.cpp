@@ -37,6 +37,7 @@ struct IsoLanes {
   alignas(64) float t0[kMaxLanes], t1[kMaxLanes], off[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
   alignas(64) float t_prev[kMaxLanes], f_prev[kMaxLanes], cell_end[kMaxLanes];
   alignas(64) int fresh[kMaxLanes];
+  alignas(64) int parked[kMaxLanes];  // no ray and none left in the tile: never settled again
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
@@ -85,6 +86,7 @@ class IsoControl {
     s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
     s.cell_end[l] = INFINITY;
     s.fresh[l] = 0;
+    s.parked[l] = -1;
   }
 
   const RayContext& ctx_;
@@ -116,11 +118,14 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const VF dt = hn::Set(df, dt_s), iso = hn::Set(df, ctx.isovalue), zero = hn::Zero(df);
   const VI one = hn::Set(di, 1);
   alignas(64) float t_l[kMaxLanes], f_l[kMaxLanes];
-  alignas(64) std::int32_t hit_l[kMaxLanes];
 
   for (;;) {
-    for (int l = 0; l < W; ++l)
-      if (s.ray[l] < 0 || !(s.t_prev[l] < s.t1[l])) control.settle(l);
+    {
+      const MF ended = hn::AndNot(hn::RebindMask(df, hn::Ne(hn::Load(di, s.parked), hn::Zero(di))),
+                                  hn::Or(hn::RebindMask(df, hn::Lt(hn::Load(di, s.ray), hn::Zero(di))),
+                                         hn::Not(hn::Lt(hn::Load(df, s.t_prev), hn::Load(df, s.t1)))));
+      if (!hn::AllFalse(df, ended)) for_each_lane(df, ended, [&](int l) { control.settle(l); });
+    }
     const auto busy_i = hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di)));
     if (hn::AllFalse(di, busy_i)) break;
     const MF busy = hn::RebindMask(df, busy_i);
@@ -174,9 +179,7 @@ void MarchIsoT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     if (!hn::AllFalse(df, crossing)) {
       hn::Store(t, df, t_l);
       hn::Store(f, df, f_l);
-      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, crossing)), di, hit_l);
-      for (int l = 0; l < W; ++l)
-        if (hit_l[l]) control.hit(l, t_l[l], f_l[l]);
+      for_each_lane(df, crossing, [&](int l) { control.hit(l, t_l[l], f_l[l]); });
     }
   }
   refine_hits<T>(sc, grid, ctx.shading.enabled, 0.0f, ctx.iso_refine_iterations, &hits, out);
