@@ -41,6 +41,11 @@ struct DasLanes {
 // time): its state after the crossing's step (t, v = the step's far end), the step's near end
 // (ta, va), and two stacks of ray indices: `pending` (the crossing not yet refined) and `ready`
 // (refined, waiting for a lane).
+// march_das's length-corrected opacity of a piece of optical density sigma and `length` mm.
+inline float das_piece_alpha(const RayContext& ctx, float sigma, float length) {
+  return (1.0f - std::exp(-sigma * length / ctx.voxel_mm)) * 1.0f;
+}
+
 // One DAS ray's marching state from index i of `from` to index j of `to`: a lane (DasLanes) or
 // a suspended ray (DasSlots), whose fields share their names. done and opaque are not copied:
 // a ray is suspended only while it is neither.
@@ -137,9 +142,7 @@ void refine_das_crossings(const FixedScene& sc, const Grid& grid, const Shader& 
     hn::Store(sigma, df, sigma_l);
     hn::Store(len, df, len_l);
     hn::Store(zero, df, alpha_l);
-    for_each_lane(df, draw, [&](int l) {
-      alpha_l[l] = (1.0f - std::exp(-sigma_l[l] * len_l[l] / ctx.voxel_mm)) * 1.0f;
-    });
+    for_each_lane(df, draw, [&](int l) { alpha_l[l] = das_piece_alpha(ctx, sigma_l[l], len_l[l]); });
     VF cr, cg, cb;
     entry_color(entries, entry4, &cr, &cg, &cb);
     if (sc.shaded) {

@@ -77,8 +77,7 @@ class DasControl {
     else slots_->suspend(s_, l, t, v);
   }
 
-  // march_das's length-corrected opacity of a piece.
-  float piece_alpha(float sigma, float length) const { return (1.0f - std::exp(-sigma * length / ctx_.voxel_mm)) * 1.0f; }
+  float piece_alpha(float sigma, float length) const { return das_piece_alpha(ctx_, sigma, length); }
 
  private:
   void load(int l, int i) {
