@@ -8,16 +8,17 @@
 // the material cap, the next position, its value (four pair gathers) and nearest gradient,
 // and the piece up to it (classification, optical depth, Blinn-Phong from the gradient
 // table, "over"). Per lane in scalar code, only for the lanes a mask names: entering,
-// finishing and taking the next ray, the length-corrected opacity (std::exp, as march_das),
-// and the rare steps that bracket a crossing (Algorithm 1 and the two pieces it splits the
-// step into).
+// finishing, resuming and taking the next ray, and the length-corrected opacity (std::exp, as
+// march_das). A step that brackets a crossing hands its ray on (das-iso: hit_queue-inl.h;
+// composite: suspended, das_crossings-inl.h), and the crossings are refined (Algorithm 1) and
+// drawn W at a time in lanes too.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
 #include "packet_batch.h"
 #include "../empty_space.h"
 #include "../march.h"
-#include "../shading.h"
 #include "dasray/das.h"
 
 #ifndef HWY_DISABLED_TARGETS
@@ -30,38 +31,33 @@
 
 #include "render/packet/packet_ops-inl.h"
 #include "render/packet/cell_walk-inl.h"
+#include "render/packet/das_crossings-inl.h"
+#include "render/packet/hit_queue-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
 namespace HWY_NAMESPACE {
 
-struct DasLanes {
-  alignas(64) int ray[kMaxLanes], done[kMaxLanes], opaque[kMaxLanes];
-  alignas(64) int parked[kMaxLanes];  // no ray and none left in the tile: never settled again
-  alignas(64) float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes], dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
-  alignas(64) float t1[kMaxLanes], vx[kMaxLanes], vy[kMaxLanes], vz[kMaxLanes];
-  alignas(64) float t[kMaxLanes], v[kMaxLanes], gx[kMaxLanes], gy[kMaxLanes], gz[kMaxLanes];
-  alignas(64) float cell_end[kMaxLanes], jump[kMaxLanes];  // jump: a step floor to an empty cell's exit
-  alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes], depth[kMaxLanes];
-  alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
-};
-
-template <class T>
 class DasControl {
  public:
-  // `next` is the tile's next ray, shared by the packets that march the tile together.
-  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next)
-      : ctx_(*sc.ctx), sc_(sc), grid_(*sc.volume), batch_(batch), out_(out), s_(s), next_(next) {}
+  // `next` is the tile's next ray, `slots` its suspended composite rays, `hits` its das-iso
+  // hits: all three shared by the packets that march the tile together.
+  DasControl(const FixedScene& sc, const RayBatch& batch, BatchOut* out, DasLanes* s, int* next, DasSlots* slots,
+             HitQueue* hits)
+      : ctx_(*sc.ctx), sc_(sc), batch_(batch), out_(out), s_(s), next_(next), slots_(slots), hits_(hits) {}
 
   IndexRay ray(int l) const { return lane_ray(*s_, l); }
-  float value(int l, float t) const { return sample_trilinear(grid_, ray(l).at(t)); }
 
-  // Brings lane l to a step it must take (finishing rays and taking the tile's next ones);
-  // march_das's macrocell walk before the step is the caller's, in lanes.
+  // Brings lane l to a step it must take (finishing rays, resuming refined ones and taking the
+  // tile's next ones); march_das's macrocell walk before the step is the caller's, in lanes.
   void settle(int l) {
     DasLanes& s = *s_;
     for (;;) {
       if (s.ray[l] < 0) {
+        if (slots_->ready_count > 0) {
+          slots_->resume(s_, l);
+          continue;
+        }
         if (*next_ >= batch_.count) return idle(l);
         load(l, (*next_)++);
         continue;
@@ -74,46 +70,16 @@ class DasControl {
     }
   }
 
-  // A step whose ends bracket the isovalue: Algorithm 1, then das-iso's surface or the two
-  // pieces the crossing splits the step into.
-  void cross(int l, float tn, float vn) {
-    DasLanes& s = *s_;
-    const float iso = ctx_.isovalue;
-    const float t = s.t[l], v = s.v[l];
-    const auto f = [&](float x) { return value(l, x) - iso; };
-    const Crossing c = bisect_crossing(f, t, v - iso, tn, vn - iso, ctx_.das_epsilon_mm, ctx_.das_max_iterations);
-    out_->bisection_iterations += c.iterations;
-    if (sc_.first_hit) {
-      s.depth[l] = c.t;
-      s.done[l] = 1;
-      const Rgba lit = shade(ctx_, ctx_.iso_color, surface_gradient(l, c.t), view(l));
-      s.r[l] = lit.r, s.g[l] = lit.g, s.b[l] = lit.b, s.a[l] = 1.0f;
-      s.opaque[l] = 1;
-      return;
-    }
-    piece(l, t, c.t - t, ctx_.table->index(v));
-    if (!s.done[l]) piece(l, c.t, tn - c.t, ctx_.table->index(vn));
+  // A step from (t, v) to the lane's (t, v) now that brackets the isovalue: das-iso's first hit
+  // waits in `hits`, a composite ray in `slots` (das_crossings-inl.h); the lane is free.
+  void cross(int l, float t, float v) {
+    if (sc_.first_hit) hits_->push(s_, l, t, v - ctx_.isovalue, s_->t[l], s_->v[l] - ctx_.isovalue);
+    else slots_->suspend(s_, l, t, v);
   }
 
-  // march_das's length-corrected opacity of a piece.
-  float piece_alpha(float sigma, float length) const { return (1.0f - std::exp(-sigma * length / ctx_.voxel_mm)) * 1.0f; }
+  float piece_alpha(float sigma, float length) const { return das_piece_alpha(ctx_, sigma, length); }
 
  private:
-  ShadingRay view(int l) const { return {{s_->vx[l], s_->vy[l], s_->vz[l]}}; }
-  Vec3f surface_gradient(int l, float t) const {
-    return ctx_.shading_table ? ctx_.shading_table->trilinear(ray(l).at(t)) : Vec3f{};
-  }
-  // add_piece and the drawing of it, for one lane.
-  void piece(int l, float t_piece, float length, std::uint32_t e) {
-    DasLanes& s = *s_;
-    const Rgba& entry = ctx_.table->entries[e];
-    s.tau[l] += entry.a * length;  // optical_depth_mm without a depth weight
-    if (s.tau[l] >= ctx_.termination_depth_mm) s.done[l] = s.opaque[l] = 1;
-    if (entry.a <= 0.0f || length <= 0.0f) return;
-    Rgba acc{s.r[l], s.g[l], s.b[l], s.a[l]};
-    composite_over(&acc, shade(ctx_, entry, surface_gradient(l, t_piece), view(l)), piece_alpha(entry.a, length));
-    s.r[l] = acc.r, s.g[l] = acc.g, s.b[l] = acc.b, s.a[l] = acc.a;
-  }
   void load(int l, int i) {
     DasLanes& s = *s_;
     s.ray[l] = i;
@@ -121,9 +87,8 @@ class DasControl {
     const RayInverse inverse(ray(l));
     s.ix[l] = inverse.inv.x, s.iy[l] = inverse.inv.y, s.iz[l] = inverse.inv.z;
     s.t[l] = min_of(batch_.t0[i] + batch_.offset[i] * ctx_.das_d1_mm, s.t1[l]);
-    s.v[l] = value(l, s.t[l]);
-    const Vec3f g = sc_.gradient_table->nearest(ray(l).at(s.t[l]));
-    s.gx[l] = g.x, s.gy[l] = g.y, s.gz[l] = g.z;
+    s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
+    s.fresh[l] = -1;  // the first sample, at t, is the lane's next vector step
     ++out_->samples;
     s.done[l] = s.opaque[l] = 0;
     s.cell_end[l] = -INFINITY;
@@ -137,6 +102,7 @@ class DasControl {
     s.ray[l] = -1;
     s.done[l] = 0;
     s.parked[l] = -1;
+    s.fresh[l] = 0;
     s.ox[l] = s.oy[l] = s.oz[l] = s.dx[l] = s.dy[l] = s.dz[l] = 0.0f;  // samples voxel 0: in bounds
     s.t[l] = s.t1[l] = s.v[l] = s.gx[l] = s.gy[l] = s.gz[l] = 0.0f;
     s.ix[l] = s.iy[l] = s.iz[l] = 0.0f;
@@ -145,11 +111,12 @@ class DasControl {
 
   const RayContext& ctx_;
   const FixedScene& sc_;
-  GridView<T> grid_;
   const RayBatch& batch_;
   BatchOut* out_;
   DasLanes* s_;
   int* next_;
+  DasSlots* slots_;
+  HitQueue* hits_;
 };
 
 // das_step() (eq. 8-9) for a vector, its rules applied from the weakest to the strongest.
@@ -181,7 +148,7 @@ class DasStepper {
     term_ = hn::Set(df, ctx_.termination_depth_mm);
   }
 
-  HWY_INLINE bool step(DasLanes& s, DasControl<T>& control) const {
+  HWY_INLINE bool step(DasLanes& s, DasControl& control) const {
     const DF df;
     const DI di;
     const int W = static_cast<int>(hn::Lanes(df));
@@ -201,8 +168,12 @@ class DasStepper {
     }
     const MF busy = hn::RebindMask(df, hn::Not(hn::Lt(hn::Load(di, s.ray), hn::Zero(di))));
     if (hn::AllFalse(df, busy)) return false;
+    // A fresh lane (a new ray) samples its first position, t itself: its value and step
+    // gradient come with the other lanes' next samples instead of scalar ones at the refill.
+    const MF fresh = hn::RebindMask(df, hn::Ne(hn::Load(di, s.fresh), hn::Zero(di)));
+    hn::Store(hn::Zero(di), di, s.fresh);
     const std::size_t busy_count = hn::CountTrue(df, busy);
-    out_->samples += static_cast<std::int64_t>(busy_count);
+    out_->samples += static_cast<std::int64_t>(busy_count - hn::CountTrue(df, fresh));  // load() counts the first
     out_->lane_steps += W;
     out_->busy_lane_steps += static_cast<std::int64_t>(busy_count);
 
@@ -222,17 +193,17 @@ class DasStepper {
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
     // The next sample: its value and the gradient of the step after, fetched together.
-    const VF tn = hn::Min(hn::Add(t, step), hn::Load(df, s.t1));
+    const VF tn = hn::IfThenElse(fresh, t, hn::Min(hn::Add(t, step), hn::Load(df, s.t1)));
     const VF pnx = hn::Add(ox, hn::Mul(dx, tn)), pny = hn::Add(oy, hn::Mul(dy, tn)), pnz = hn::Add(oz, hn::Mul(dz, tn));
     const Cell cell_n = grid_.locate(pnx, pny, pnz);
     const VF vn = grid_.template value<T>(cell_n);
     const Gradient gn = grid_.nearest_gradient(pnx, pny, pnz);
-    const MF crossing = hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso)));
+    const MF crossing = hn::AndNot(fresh, hn::And(busy, hn::Xor(hn::Lt(v, iso), hn::Lt(vn, iso))));
     if (sc_.shaded) grid_.prefetch_gradient(cell_n);  // the next step shades at pn
 
     if (!sc_.first_hit) {
       // The piece [t, tn) of the lanes that do not cross: one classification, shaded at t.
-      const MF plain = hn::AndNot(crossing, busy);
+      const MF plain = hn::AndNot(hn::Or(crossing, fresh), busy);
       const VF len = hn::Sub(tn, t);
       const VF tau_old = hn::Load(df, s.tau);
       const VF tau = hn::Add(tau_old, hn::Mul(sigma, len));
@@ -258,19 +229,26 @@ class DasStepper {
         composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
       }
     }
-    if (!hn::AllFalse(df, crossing)) {
-      alignas(64) float tn_l[kMaxLanes], vn_l[kMaxLanes];
-      hn::Store(tn, df, tn_l);
-      hn::Store(vn, df, vn_l);
-      for_each_lane(df, crossing, [&](int l) { control.cross(l, tn_l[l], vn_l[l]); });
-    }
-    // Advance every busy lane (a finished das-iso lane is not read again).
+    // Advance every busy lane, then hand the crossing ones' rays on to be refined in lanes.
     hn::Store(hn::IfThenElse(busy, tn, t), df, s.t);
     hn::Store(hn::IfThenElse(busy, vn, v), df, s.v);
     hn::Store(hn::IfThenElse(busy, gn.x, hn::Load(df, s.gx)), df, s.gx);
     hn::Store(hn::IfThenElse(busy, gn.y, hn::Load(df, s.gy)), df, s.gy);
     hn::Store(hn::IfThenElse(busy, gn.z, hn::Load(df, s.gz)), df, s.gz);
+    if (!hn::AllFalse(df, crossing)) {
+      alignas(64) float t_l[kMaxLanes], v_l[kMaxLanes];
+      hn::Store(t, df, t_l);
+      hn::Store(v, df, v_l);
+      for_each_lane(df, crossing, [&](int l) { control.cross(l, t_l[l], v_l[l]); });
+    }
     return true;
+  }
+
+  // The last n (<= W) of the suspended rays' crossings, refined and drawn (das_crossings-inl.h).
+  void refine_crossings(DasSlots* slots, int n) const { refine_das_crossings<T>(sc_, grid_, shader_, n, slots, out_); }
+  // das-iso's queued first hits (hit_queue-inl.h).
+  void refine_first_hits(HitQueue* hits) const {
+    refine_hits<T>(sc_, grid_, sc_.shaded, ctx_.das_epsilon_mm, ctx_.das_max_iterations, hits, out_);
   }
 
  private:
@@ -319,13 +297,15 @@ template <class T>
 void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const int W = static_cast<int>(hn::Lanes(DF()));
   DasLanes lanes[kDasPackets];
+  DasSlots slots;
+  HitQueue hits;
   int next = 0;
-  std::optional<DasControl<T>> control[kDasPackets];
+  std::optional<DasControl> control[kDasPackets];
   for (int q = 0; q < kDasPackets; ++q) {
-    control[q].emplace(sc, batch, out, &lanes[q], &next);
+    control[q].emplace(sc, batch, out, &lanes[q], &next, &slots, &hits);
     for (int l = 0; l < W; ++l) {
       lanes[q].ray[l] = -1;
-      lanes[q].done[l] = lanes[q].parked[l] = 0;
+      lanes[q].done[l] = lanes[q].parked[l] = lanes[q].fresh[l] = 0;
       lanes[q].t[l] = lanes[q].t1[l] = 0.0f;
     }
   }
@@ -334,12 +314,27 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     out->depth_mm[i] = INFINITY;
   }
   const DasStepper<T> stepper(sc, out);
-  int busy = kDasPackets;
   bool running[kDasPackets];
   for (bool& r : running) r = true;
-  while (busy > 0)
+  for (;;) {
+    bool any = false;
     for (int q = 0; q < kDasPackets; ++q)
-      if (running[q] && !(running[q] = stepper.step(lanes[q], *control[q]))) --busy;
+      if (running[q]) any |= running[q] = stepper.step(lanes[q], *control[q]);
+    // Suspended rays' crossings W at a time, and the rest once no lane has a ray; the rays
+    // they leave ready wake the parked lanes.
+    if (slots.pending_count < W && (any || slots.pending_count == 0)) {
+      if (!any) break;
+      continue;
+    }
+    while (slots.pending_count >= W || (!any && slots.pending_count > 0))
+      stepper.refine_crossings(&slots, std::min(W, slots.pending_count));
+    if (slots.ready_count == 0) continue;
+    for (int q = 0; q < kDasPackets; ++q) {
+      running[q] = true;
+      for (int l = 0; l < W; ++l) lanes[q].parked[l] = 0;
+    }
+  }
+  if (hits.count > 0) stepper.refine_first_hits(&hits);
 }
 
 void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
