@@ -1,8 +1,9 @@
-// The crossing modes' finer level (octant_ranges.h, cell_levels.h crossing_octants,
+// The lattice modes' finer level (octant_ranges.h, cell_levels.h occupied_octants,
 // empty_space.h visit_crossing): each 4^3 octant's range covers its voxels with the one-voxel
-// margin, an octant whose range excludes the isovalue is left at once, a crossing in a thin
-// feature is still found, and iso with skipping stays bit-identical to iso without (per-ray
-// path and packet core) on random views.
+// margin, an octant whose range excludes the isovalue (iso) or classifies transparent (fixed)
+// is left at once, a crossing in a thin feature is still found, and iso and fixed with
+// skipping stay bit-identical to their renders without (per-ray path and packet core) on
+// random views.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,6 +54,26 @@ bool same_pixels(const ImageF& a, const ImageF& b) {
          std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
 }
 
+// Renders p without skipping (per ray), then with it per ray and in lanes, and expects all
+// three to agree bit for bit; adds the samples with and without skipping to *skipped and
+// *taken. Returns the unskipped render.
+RenderResult expect_skipping_exact(const Volume& v, const TransferFunction& tf, const RenderParams& p,
+                                   const std::string& what, std::int64_t* skipped, std::int64_t* taken) {
+  RenderParams all = p;
+  all.empty_space_skipping = false;
+  set_packet_core(false);
+  RenderResult reference = render(v, tf, all);
+  const RenderResult scalar = render(v, tf, p);
+  set_packet_core(true);
+  const RenderResult packet = render(v, tf, p);
+  EXPECT_TRUE(same_pixels(scalar.image, reference.image)) << what << ": skipping changed the per-ray image";
+  test::expect_packet_equals_scalar(packet, scalar, what);
+  EXPECT_LE(scalar.stats.samples, reference.stats.samples) << what;
+  *skipped += scalar.stats.samples;
+  *taken += reference.stats.samples;
+  return reference;
+}
+
 TEST(OctantRanges, CoverEachOctantWithAOneVoxelMargin) {
   const Volume v = noisy({21, 13, 10}, 5);  // partial last cells on every axis
   const MacrocellGrid grid(v);
@@ -98,7 +119,7 @@ TEST(CrossingOctants, AnOctantWhoseRangeExcludesTheIsovalueIsSkipped) {
   const CellOccupancy occupancy(grid, TfTable::build(tf, 0, 100), SkipRule{false, true, 50});
   ASSERT_TRUE(occupancy.occupied(grid.index(0, 0, 0)));
   const std::vector<std::uint8_t> levels = cell_levels(grid, occupancy);
-  const std::vector<std::uint8_t> bits = crossing_octants(OctantRanges(v), occupancy, 50);
+  const std::vector<std::uint8_t> bits = occupied_octants(OctantRanges(v), occupancy, TfTable::build(tf, 0, 100), SkipRule{false, true, 50});
   EXPECT_EQ(bits[grid.index(0, 0, 0)], 0x80);
   EXPECT_EQ(bits[grid.index(1, 1, 1)], 0) << "an empty cell has no octant bits";
   CellSkipper s{levels.data(), grid.cells_x(), grid.cells_y(), grid.cells_z(), 15, 15, 15};
@@ -132,24 +153,56 @@ TEST(CrossingOctants, IsoSkippingIsExactAndFindsThinFeaturesOnRandomViews) {
     p.mode = RenderMode::iso;
     p.isovalue = 50 + u(rng) * 900;
     const std::string what = "view " + std::to_string(view);
-    RenderParams all = p;
-    all.empty_space_skipping = false;
-    set_packet_core(false);
-    const RenderResult reference = render(v, tf, all);
-    const RenderResult scalar = render(v, tf, p);
-    set_packet_core(true);
-    const RenderResult packet = render(v, tf, p);
-    EXPECT_TRUE(same_pixels(scalar.image, reference.image)) << what << ": skipping changed the per-ray image";
-    test::expect_packet_equals_scalar(packet, scalar, what);
-    EXPECT_LE(scalar.stats.samples, reference.stats.samples) << what;
-    skipped += scalar.stats.samples;
-    taken += reference.stats.samples;
+    const RenderResult reference = expect_skipping_exact(v, tf, p, what, &skipped, &taken);
     int hits = 0;
     for (std::size_t i = 3; i < reference.image.pixels.size(); i += 4) hits += reference.image.pixels[i] == 1.0f;
     EXPECT_GT(hits, 20) << what << ": the plates should cover pixels";
   }
   EXPECT_LT(skipped, taken * 6 / 10) << "skipping should save samples";
   std::printf("iso samples with skipping: %.1f %% of those without\n", 100.0 * double(skipped) / double(taken));
+}
+
+// The fixed mode's rule: an octant is occupied where some value of its range is opaque. With
+// the bright voxel opaque and air transparent only octant 7 is; with air opaque every octant is.
+TEST(OccupiedOctants, FixedModeKeepsTheOctantsWhoseRangeIsOpaque) {
+  Volume v({16, 16, 16}, ScalarType::int16, {1, 1, 1}, {0, 0, 0});
+  v.set_value(6, 6, 6, 100);
+  v.update_range();
+  const MacrocellGrid grid(v);
+  const SkipRule fixed{true, false, 0};
+  const TfTable bright = TfTable::build(TransferFunction({{0, {0, 0, 0, 0}}, {40, {0, 0, 0, 0}}, {100, {1, 1, 1, 1}}}), 0, 100);
+  const CellOccupancy occupancy(grid, bright, fixed);
+  ASSERT_TRUE(occupancy.occupied(grid.index(0, 0, 0)));
+  EXPECT_FALSE(occupancy.occupied(grid.index(1, 1, 1)));
+  const std::vector<std::uint8_t> bits = occupied_octants(OctantRanges(v), occupancy, bright, fixed);
+  EXPECT_EQ(bits[grid.index(0, 0, 0)], 0x80);
+  EXPECT_EQ(bits[grid.index(1, 1, 1)], 0);
+  const TfTable fog = TfTable::build(TransferFunction({{0, {1, 1, 1, 0.1f}}, {100, {1, 1, 1, 1}}}), 0, 100);
+  const CellOccupancy everywhere(grid, fog, fixed);
+  EXPECT_EQ(occupied_octants(OctantRanges(v), everywhere, fog, fixed)[grid.index(1, 1, 1)], 0xff);
+}
+
+// Thin plates and a small blob under a TF whose ramp starts well above air: fixed-step
+// composite with skipping changes no pixel, per ray and in lanes, on random views and steps.
+TEST(OccupiedOctants, FixedSkippingIsExactOnRandomViews) {
+  test::Restore restore;
+  const Volume v = plates({44, 40, 30});
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::int64_t skipped = 0, taken = 0;
+  for (int view = 0; view < 12; ++view) {
+    const float ramp = float(100 + u(rng) * 600);
+    const TransferFunction tf({{0, {0, 0, 0, 0}}, {ramp, {0.9f, 0.6f, 0.3f, 0}}, {1000, {1, 1, 1, 0.8f}}});
+    RenderParams p = test::random_small_view(rng, view);
+    p.mode = RenderMode::fixed;
+    const std::string what = "view " + std::to_string(view);
+    const RenderResult reference = expect_skipping_exact(v, tf, p, what, &skipped, &taken);
+    float alpha = 0;
+    for (std::size_t i = 3; i < reference.image.pixels.size(); i += 4) alpha += reference.image.pixels[i];
+    EXPECT_GT(alpha, 5.0f) << what << ": the plates should show";
+  }
+  EXPECT_LT(skipped, taken * 44 / 100) << "the octants should save samples (47 % with the 8^3 cells alone)";
+  std::printf("fixed samples with skipping: %.1f %% of those without\n", 100.0 * double(skipped) / double(taken));
 }
 
 }  // namespace

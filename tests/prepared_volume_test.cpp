@@ -144,16 +144,17 @@ TEST(PreparedVolume, BuildsOnlyWhatARenderNeeds) {
   render(prepared, make_preset("ct-bone", v), p);
   EXPECT_EQ(prepared.times_built(PreparedPart::compact_gradients), 0) << "MIP neither shades nor skips";
   EXPECT_EQ(prepared.times_built(PreparedPart::macrocells), 0);
+  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 0);
   p.mode = RenderMode::fixed;
   render(prepared, make_preset("ct-bone", v), p);
   EXPECT_EQ(prepared.times_built(PreparedPart::compact_gradients), 1);
   EXPECT_EQ(prepared.times_built(PreparedPart::macrocells), 1);
   EXPECT_EQ(prepared.times_built(PreparedPart::das_bounds), 0);
   EXPECT_EQ(prepared.times_built(PreparedPart::bspline_coefficients), 0);
-  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 0) << "only iso walks octants";
+  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 1) << "fixed walks octants";
   p.mode = RenderMode::iso;
   render(prepared, make_preset("ct-bone", v), p);
-  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 1);
+  EXPECT_EQ(prepared.times_built(PreparedPart::octant_ranges), 1) << "iso walks the same octants";
 }
 
 TEST(PreparedVolume, ShadesFromATableGivenToIt) {

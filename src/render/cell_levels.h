@@ -15,9 +15,12 @@ namespace dasray {
 // byte with a 32-bit gather.
 std::vector<std::uint8_t> cell_levels(const MacrocellGrid& grid, const CellOccupancy& occupancy);
 
-// The bytes CellSkipper::octants points at: for each occupied cell, bit o set where octant o's
-// range holds the isovalue (a first-hit crossing can lie only there); 0 for the others. Padded
-// like cell_levels for the packet core's 32-bit gather.
-std::vector<std::uint8_t> crossing_octants(const OctantRanges& octants, const CellOccupancy& occupancy, float isovalue);
+// The bytes CellSkipper::octants points at: for each occupied cell, bit o set where octant o is
+// occupied by CellOccupancy's test on the octant's range under `rule` (iso: the range holds the
+// isovalue, where a first-hit crossing can lie; fixed: some value in it classifies with non-zero
+// opacity in `table`); 0 for the others. An octant that holds no voxel is empty. Padded like
+// cell_levels for the packet core's 32-bit gather.
+std::vector<std::uint8_t> occupied_octants(const OctantRanges& octants, const CellOccupancy& occupancy,
+                                           const TfTable& table, const SkipRule& rule);
 
 }  // namespace dasray

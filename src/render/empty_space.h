@@ -8,9 +8,9 @@
 // Levels: the lattice modes (fixed, iso) ask visit_interval, which also reads how far the
 // empty space around a cell reaches (its Chebyshev distance to the nearest occupied cell, in
 // cells) and hands out the whole empty cube of cells around it at once, so a ray through air
-// leaves in one visit what took it many; iso asks visit_crossing, which inside an occupied
-// cell goes one level finer, to the 4^3 octant the ray is in (empty where the octant's range
-// excludes the isovalue); DAS asks visit_cell, the 8^3 cells alone, because its steps start at
+// leaves in one visit what took it many; iso and fixed ask visit_crossing, which inside an
+// occupied cell goes one level finer, to the 4^3 octant the ray is in (empty where the octant's
+// range excludes the isovalue, or classifies transparent throughout); DAS asks visit_cell, the 8^3 cells alone, because its steps start at
 // each empty cell's exit and a longer jump would move them.
 #include <cmath>
 #include <cstdint>
@@ -90,7 +90,7 @@ inline CellVisit visit_interval(const CellSkipper& s, const IndexRay& ray, const
   return detail::cube_visit(s, ray, r, cx, cy, cz, s.occupied[detail::cell_index(s, cx, cy, cz)]);
 }
 
-// visit_interval one level finer inside occupied cells (the crossing modes, CellSkipper::octants):
+// visit_interval one level finer inside occupied cells (iso and fixed, CellSkipper::octants):
 // there the interval is the 4^3 octant holding o + d t, empty where its bit is clear. An empty
 // cell's interval is visit_interval's.
 inline CellVisit visit_crossing(const CellSkipper& s, const IndexRay& ray, const RayInverse& r, float t) {

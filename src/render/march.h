@@ -75,7 +75,7 @@ PixelOut march_fixed(const Field& field, const RayContext& ctx, const IndexRay& 
     int m = 0;
     while (m < kChunk && k < n && !opaque) {
       if (k >= cell_end_k) {
-        const CellVisit cell = visit_interval(ctx.skipper, ray, inverse, position(k));
+        const CellVisit cell = visit_crossing(ctx.skipper, ray, inverse, position(k));
         const std::int64_t exit_k = first_sample_at_or_after(cell.t_exit, t0, dt, offset, n);
         if (cell.empty) {
           // Empty space: every sample up to the cell's exit classifies as transparent.

@@ -28,8 +28,9 @@ struct CellSkipper {
   const std::uint8_t* occupied = nullptr;
   int cells_x = 0, cells_y = 0, cells_z = 0;
   float max_x = 0, max_y = 0, max_z = 0;  // n - 1: positions clamp there, as in sampling
-  // The crossing modes' finer level (cell_levels.h crossing_octants): per cell, bit o set where
-  // its octant o may hold a crossing; nullptr: none (visit_crossing is visit_interval).
+  // The lattice modes' finer level (cell_levels.h occupied_octants): per cell, bit o set where
+  // its octant o may hold a crossing (iso) or an opaque sample (fixed); nullptr: none
+  // (visit_crossing is visit_interval).
   const std::uint8_t* octants = nullptr;
 
   explicit operator bool() const { return occupied != nullptr; }

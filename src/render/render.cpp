@@ -552,7 +552,7 @@ decltype(auto) set_up_and_cast(const PreparedVolume& prepared, const TransferFun
   }
   CellOccupancy occupancy;
   std::vector<std::uint8_t> levels;  // the occupancy with its empty blocks (cell_levels.h)
-  std::vector<std::uint8_t> octants;  // iso: each occupied cell's octants that may hold a crossing
+  std::vector<std::uint8_t> octants;  // iso, fixed: each occupied cell's octants a ray must sample
   SkipRule rule;
   // Lattice bricks skip in the fixed mode only (march_brick); iso brackets must stay as the
   // single-process march without skipping places them.
@@ -565,10 +565,13 @@ decltype(auto) set_up_and_cast(const PreparedVolume& prepared, const TransferFun
     const bool reads_radii = params.mode == RenderMode::fixed || params.mode == RenderMode::iso;
     if (reads_radii) levels = cell_levels(cells, occupancy);
     ctx.skipper = make_skipper(cells, reads_radii ? levels.data() : occupancy.data(), *source);
-    // iso walks occupied cells by their 4^3 octants (visit_crossing), whose ranges bound the
-    // voxels, not the cubic spline's coefficients.
-    if (params.mode == RenderMode::iso && !cubic) {
-      octants = crossing_octants(prep.octant_ranges(), occupancy, ctx.isovalue);
+    // iso and the plain fixed march (march_fixed and its packet core) walk occupied cells by
+    // their 4^3 octants (visit_crossing), whose ranges bound the voxels, not the cubic
+    // spline's coefficients.
+    const bool plain_fixed = params.mode == RenderMode::fixed && !params.brick && !params.labels &&
+                             !params.preintegrate && !ctx.gradient_opacity;
+    if ((params.mode == RenderMode::iso || plain_fixed) && !cubic) {
+      octants = occupied_octants(prep.octant_ranges(), occupancy, table, rule);
       ctx.skipper.octants = octants.data();
     }
   }

@@ -156,7 +156,7 @@ HWY_INLINE void settle_lanes(Control& control, const CellWalk& walk, LaneState& 
     const VF o[3] = {hn::Load(df, s.ox), hn::Load(df, s.oy), hn::Load(df, s.oz)};
     const VF d[3] = {hn::Load(df, s.dx), hn::Load(df, s.dy), hn::Load(df, s.dz)};
     const VF inv[3] = {hn::Load(df, s.ix), hn::Load(df, s.iy), hn::Load(df, s.iz)};
-    const LaneCell cell = walk.visit(o, d, inv, t);
+    const LaneCell cell = walk.visit_crossing(o, d, inv, t);
     ++walks;
     const VI exit_k = lane_first_sample(cell.t_exit, t0, hn::GetLane(dt), off, n);
     const VI next = hn::IfThenElse(hn::Gt(exit_k, k), exit_k, hn::Add(k, hn::Set(di, 1)));
