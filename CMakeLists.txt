@@ -80,6 +80,13 @@ endif()
 # dispatched at run time; contraction off keeps it bit-identical to the scalar path.
 file(GLOB dasray_packet_sources CONFIGURE_DEPENDS src/render/packet/*.cpp)
 set_source_files_properties(${dasray_packet_sources} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+if(DASRAY_FUZZ)
+  # The fuzz build keeps ASan on the packet core but not UBSan: no harness reaches it (they read
+  # files and messages, they never render), and clang's UBSan checks at -O2 on its inlined
+  # Highway code took 5-12 minutes a file, most of CI's fuzz step (16 s a file with ASan alone).
+  # The asan preset runs it under UBSan with the whole test suite.
+  set_property(SOURCE ${dasray_packet_sources} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()
 find_library(HWY_LIBRARY hwy REQUIRED)
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 add_library(dasray ${dasray_sources})
