@@ -130,8 +130,11 @@ TEST(DasIso, SphereHitWithinAHundredthOfAVoxel) {
   }
 }
 
-// DAS against the fine fixed-step reference (step 0.1), on both phantoms: quality floor and
-// fewer samples than fixed step 0.5.
+// DAS against the fine fixed-step reference (step 0.1), on both phantoms: a quality floor, and
+// well under half of fixed step 0.5's samples with neither skipping empty space: the paper's
+// comparison (eq. 7-9 against ordinary fixed-step casting; 0.28x and 0.45x here). With skipping
+// on both sides DAS no longer wins on the Shepp-Logan (1.2x this view's samples), because fixed
+// skipping walks 4³ octants inside occupied cells (issue 12, round 7) and DAS's steps cannot.
 struct Phantom {
   const char* name;
   Volume volume;
@@ -159,6 +162,7 @@ TEST(Das, MatchesTheFineReferenceWithFewerSamples) {
     p.step_voxels = 0.1;
     const RenderResult reference = render(ph.volume, ph.tf, p);
     p.step_voxels = 0.5;
+    p.empty_space_skipping = false;
     const RenderResult fixed = render(ph.volume, ph.tf, p);
     p.mode = RenderMode::das;
     p.isovalue = ph.isovalue;
@@ -171,7 +175,7 @@ TEST(Das, MatchesTheFineReferenceWithFewerSamples) {
     RecordProperty(std::string(ph.name) + "_das_psnr", std::to_string(psnr));
     RecordProperty(std::string(ph.name) + "_sample_ratio", std::to_string(ratio));
     EXPECT_GE(psnr, 35.0) << ph.name;
-    EXPECT_LT(ratio, 1.0) << ph.name;
+    EXPECT_LT(ratio, 0.6) << ph.name;
   }
 }
 
