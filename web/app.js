@@ -74,20 +74,62 @@ probe.goEditor = goEditor;
 function message(text) { $('message').textContent = text || ''; }
 
 // ---- connection ---------------------------------------------------------------------------
-function connect() {
+// The first socket and /api/info were opened by index.html's boot script while the modules
+// loaded (window.dasrayBoot), and the server pushes the first frame on that socket (seq 0, a
+// reduced frame of the default view) when the page's URL names no view; later sockets (a
+// reconnect) are opened here.
+const boot = window.dasrayBoot || null;
+
+function connect(first = null) {
   const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
-  socket = new WebSocket(url);
+  socket = first ? first.socket : new WebSocket(url);
   socket.binaryType = 'arraybuffer';
-  socket.onopen = async () => {
-    performance.mark('dasray-socket-open');  // bench/serve_first_picture.mjs reads the marks
+  // `awaited`: the boot socket's pushed first frame is the request in flight.
+  const opened = async (awaited = false) => {
+    // bench/serve_first_picture.mjs reads the marks (the boot script marks its socket's open)
+    if (!performance.getEntriesByName('dasray-socket-open').length) performance.mark('dasray-socket-open');
     await infoLoaded;  // the socket opens while /api/info loads: the requests need its state
-    inFlight = null;
     for (const p of Object.values(panes)) p.inFlight = null;
-    requestFirst();
+    if (!awaited) { inFlight = null; requestFirst(); }
     requestSlices();
   };
-  socket.onclose = () => { message('disconnected; retrying…'); setTimeout(connect, 1000); };
-  socket.onmessage = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data, performance.now()));
+  socket.onopen = () => opened();
+  socket.onclose = () => {
+    if (inFlight && inFlight.pushed) inFlight = null;
+    message('disconnected; retrying…');
+    setTimeout(connect, 1000);
+  };
+  const receive = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data, performance.now()));
+  socket.onmessage = receive;
+  if (!first) return;
+  // The boot script's socket, taken over once /api/info gave the state: what it kept is
+  // handled here, in order.
+  const awaited = first.push && pushShowsState();
+  if (awaited) awaitPushed(first);
+  for (const e of first.queue.splice(0)) receive(e);
+  if (socket.readyState === WebSocket.OPEN) opened(awaited);
+  else if (socket.readyState === WebSocket.CONNECTING) socket.onopen = () => opened(awaited);
+  else socket.onclose();
+}
+
+// Whether the pushed frame (the server's defaults) is the picture of the state the URL gave.
+function pushShowsState() {
+  const shown = (s) => JSON.stringify(viewMessage(s, 0, true, 0, 0));
+  return shown(state) === shown(parseHash(''));
+}
+
+// The pushed frame is the request in flight; the still one follows when it lands (a still
+// asked meanwhile waits: it would cancel the reduced frame on the server). The boot script
+// may have painted it already, else app.js paints it as any frame.
+function awaitPushed(first) {
+  inFlight = { seq: 0, moving: true, sentAt: 0, inputAt: 0, state: structuredClone(state), pushed: true };
+  wanted = { moving: false, inputAt: performance.now() };
+  first.onFirst = (f) => {
+    if (!inFlight || !inFlight.pushed) return;
+    if (f.blob && probe.painted.seq < 0) shown(f.header, inFlight, f.at, f.blob);
+    landed();
+  };
+  if (first.first) first.onFirst(first.first);
 }
 
 function onText(m) {
@@ -110,6 +152,8 @@ function onText(m) {
     const how = m.rule === 'first hit' ? `T ${m.isovalue.toFixed(1)}` : m.rule;
     message(`crosshair on the picture at ${m.point.map((x) => x.toFixed(1)).join(', ')} mm (${how})`);
     sliceChanged('cross', false);
+  } else if (m.type === 'first') {  // the server pushed no first frame: ask for one
+    if (inFlight && inFlight.pushed) { inFlight = null; requestFirst(); }
   } else if (m.type === 'opening') {
     message(`loading ${m.path}…`);
   }
@@ -129,33 +173,40 @@ async function onFrame(buffer, arrivedAt) {
     drawOutlines();
     return;
   }
-  const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
+  if (header.seq === 0 && !request) return;  // a pushed frame this page did not wait for
+  const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
   const bitmap = await createImageBitmap(blob);
   // A still frame is never replaced by an older moving one that decoded later.
   if (header.seq >= probe.painted.seq) {
     paint(bitmap, header);
-    if (header.moving && probe.captureNext && request) {
-      probe.captureNext = false;
-      probe.captures.push({ state: request.state, pixels: ctx2d.getImageData(0, 0, canvas.width, canvas.height) });
-    }
-    const now = performance.now();
-    if (request) latencies.push(now - request.inputAt);
-    if (latencies.length > 60) latencies.shift();
-    paints.push(now);
-    while (paints.length && now - paints[0] > 1000) paints.shift();
-    probe.painted = { seq: header.seq, moving: header.moving, at: now, width: header.width, height: header.height };
-    probe.frames.push({ seq: header.seq, moving: header.moving, latency: request ? now - request.inputAt : null,
-      at: now, width: header.width, height: header.height, render_ms: header.stats.render_ms });
-    if (probe.frames.length > 5000) probe.frames.shift();
-    if (!header.moving) lastStill = { blob, seq: header.seq };
-    lastHeader = header;
-    showStats();
-    drawOutlines();
+    shown(header, request, performance.now(), blob);
   }
   bitmap.close();
   if (request) landed();
+}
+
+// The bookkeeping of a frame painted at `now` (here or by the boot script): the probe, the
+// stats overlay, the 3D overlay.
+function shown(header, request, now, blob) {
+  if (header.moving && probe.captureNext && request) {
+    probe.captureNext = false;
+    probe.captures.push({ state: request.state, pixels: ctx2d.getImageData(0, 0, canvas.width, canvas.height) });
+  }
+  if (request) latencies.push(now - request.inputAt);
+  if (latencies.length > 60) latencies.shift();
+  paints.push(now);
+  while (paints.length && now - paints[0] > 1000) paints.shift();
+  probe.painted = { seq: header.seq, moving: header.moving, at: now, width: header.width, height: header.height };
+  probe.frames.push({ seq: header.seq, moving: header.moving, latency: request ? now - request.inputAt : null,
+    at: now, width: header.width, height: header.height, render_ms: header.stats.render_ms, pushed: header.seq === 0 });
+  if (probe.frames.length > 5000) probe.frames.shift();
+  probe.first ??= { seq: header.seq, width: header.width, height: header.height, blob };  // for the tests
+  if (!header.moving) lastStill = { blob, seq: header.seq };
+  lastHeader = header;
+  showStats();
+  drawOutlines();
 }
 
 function paint(bitmap, header) {
@@ -185,7 +236,7 @@ function landed() {
 function request(moving, inputAt = performance.now()) {
   if (!socket || socket.readyState !== WebSocket.OPEN) return;
   if (!canvas.clientWidth) return;  // the 3D pane is hidden (a 1-up slice layout)
-  if (inFlight && (moving || !inFlight.moving)) {
+  if (inFlight && (moving || !inFlight.moving || inFlight.pushed)) {
     wanted = { moving: moving && (!wanted || wanted.moving), inputAt: wanted ? wanted.inputAt : inputAt };
     return;
   }
@@ -721,9 +772,9 @@ async function saveLayout(scale, overlays) {
   download(blob, `-layout@${scale}x`);
 }
 
-async function loadInfo() {
-  const r = await fetch(withToken('/api/info'));
-  info = await r.json();
+// `asked`: the answer's promise when it was asked already (the boot script's).
+async function loadInfo(asked = null) {
+  info = await (asked || fetch(withToken('/api/info')).then((r) => r.json()));
   performance.mark('dasray-info');
   if (!state) {  // the first answer: the defaults and limits come from the server
     setServerInfo(info);
@@ -784,5 +835,6 @@ async function waitForScan(keepView = false) {
 
 // The page's two first steps at once: /api/info (the state and controls) and the socket.
 bindControls();
-const infoLoaded = loadInfo();
-connect();
+const infoLoaded = loadInfo(boot && boot.info);
+if (boot) infoLoaded.then(() => connect(boot));
+else connect();

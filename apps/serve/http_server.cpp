@@ -37,7 +37,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
   ~WsSession() { forget_all(); }
 
-  void run(http::request<http::string_body> request) {
+  // `first`: the canvas (device pixels) the page's boot script asked the first frame for
+  // ("WxH", the upgrade's ?first=), or empty.
+  void run(http::request<http::string_body> request, std::string first) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kMaxMessageBytes);
     // A frame goes out as one WebSocket frame (not Beast's default 4 KB fragments) on a socket
@@ -46,8 +48,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.auto_fragment(false);
     beast::error_code ec;
     beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
-    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
-      if (!ec) self->read();
+    ws_.async_accept(request, [self = shared_from_this(), first = std::move(first)](beast::error_code ec) {
+      if (ec) return;
+      if (!first.empty()) self->push_first(first);
+      self->read();
     });
   }
 
@@ -57,6 +61,24 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     bool binary;
     std::string kind;  // binary: "frame" or the slice's plane; a newer one of the same kind replaces it
   };
+
+  // The first picture without waiting for the page to ask: a reduced (moving) frame of the
+  // default view, the one a page with no view in its URL asks for first, as seq 0 (the page
+  // numbers its own requests from 1), rendered while the page is still loading its modules.
+  // Only to a socket that passed the Host, Origin and token checks (this runs after the
+  // accept). A scan with a label map opens in another mode (the page decides), so it, a
+  // malformed size or no scan get {"type":"first","pushed":false} and the page asks itself.
+  void push_first(const std::string& size) {
+    int width = 0, height = 0;
+    char end = 0;
+    const auto scan = ctx_.store().current();
+    if (!scan || scan->labels || std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &end) != 2) {
+      send(R"({"type":"first","pushed":false})", false);
+      return;
+    }
+    const nlohmann::json asked{{"type", "view"}, {"seq", 0}, {"moving", true}, {"width", width}, {"height", height}};
+    queue_render(parse_client_message(asked.dump(), ctx_.options().view_defaults).view);
+  }
 
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
@@ -260,7 +282,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (websocket::is_upgrade(request) && target.path == "/ws") {
       if (!token_ok(target, ctx_.options().token)) return reply_error(403, "missing or wrong access token");
       stream_.expires_never();
-      std::make_shared<WsSession>(stream_.release_socket(), ctx_)->run(std::move(request));
+      const auto first = target.query.find("first");
+      std::make_shared<WsSession>(stream_.release_socket(), ctx_)
+          ->run(std::move(request), first == target.query.end() ? std::string() : first->second);
       return;
     }
     const Reply reply = route(std::string(request.method_string()), target, ctx_);

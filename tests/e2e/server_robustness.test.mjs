@@ -214,6 +214,22 @@ try {
     check((await frame(c)).seq === 7, `a WebSocket with ${what} gets frames`);
     c.ws.close();
   }
+  // The first frame pushed unasked (the page's boot script names its canvas, ?first=WxH):
+  // only on an accepted socket, nothing to a foreign Origin.
+  const pushed = client(`${own}/?first=64x48`, { origin: own });
+  await pushed.open();
+  const h0 = (await pushed.next()).header;
+  check(h0 && h0.seq === 0 && h0.moving && h0.canvas_width === 64 && h0.canvas_height === 48,
+    `a socket opened with ?first=64x48 is pushed a first frame unasked (seq ${h0?.seq}, canvas ${h0?.canvas_width}x${h0?.canvas_height})`);
+  pushed.ws.close();
+  const foreignFirst = await client(`${own}/?first=64x48`, { origin: 'http://evil.example' }).open()
+    .then(() => 'open', (e) => e.message);
+  check(foreignFirst.includes('403'), `a foreign Origin asking for the pushed frame is refused (${foreignFirst})`);
+  const badSize = client(`${own}/?first=64`, { origin: own });
+  await badSize.open();
+  const t0 = (await badSize.next()).text;
+  check(t0 && t0.type === 'first' && t0.pushed === false, `a malformed ?first= gets no frame, the page is told (${JSON.stringify(t0)})`);
+  badSize.ws.close();
   check(await stopServer(s) === 0, 'the Host/Origin server exits cleanly');
 } catch (e) {
   console.log(`FAIL ${e.stack}`);

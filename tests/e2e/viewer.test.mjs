@@ -49,6 +49,22 @@ try {
   check(lit > 0.05, `the first still frame shows the volume (${(lit * 100).toFixed(0)}% of the canvas lit)`);
   await shot('1-loaded');
 
+  // The first frame was pushed by the server when the socket opened (seq 0, before the page
+  // asked for anything), and it is the picture the page's own first request gets: a page whose
+  // URL names the default view (az=0: no push) receives the same JPEG.
+  const firstFrame = (p) => p.evaluate(async () => {
+    const f = window.dasray.first, bytes = await crypto.subtle.digest('SHA-256', await f.blob.arrayBuffer());
+    return { seq: f.seq, size: `${f.width}x${f.height}`, sha: [...new Uint8Array(bytes)].map((b) => b.toString(16)).join('') };
+  });
+  const pushed = await firstFrame(page);
+  const asking = await browser.newPage({ viewport: { width: 640, height: 480 } });
+  await asking.goto(`${server.url}#layout=3d&az=0`);
+  await asking.waitForFunction(() => window.dasray.first, null, { timeout: 60000 });
+  const asked = await firstFrame(asking);
+  await asking.close();
+  check(pushed.seq === 0 && asked.seq > 0 && pushed.size === asked.size && pushed.sha === asked.sha,
+    `the pushed first frame (seq ${pushed.seq}, ${pushed.size}) is the page's own first frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushed.sha === asked.sha})`);
+
   // Left-drag orbits.
   await page.mouse.move(320, 240);
   await page.mouse.down();
