@@ -2,8 +2,10 @@
 // the 2x2 layout in headless Chromium, on localhost, for a scan with 512x512 axial slices.
 //
 //   node bench/serve_scroll.mjs [--scan FILE] [--dasray build/release/dasray] [--steps 40]
-//        [--seconds 4] [--slab 0] [--viewport 1280x800]
+//        [--seconds 4] [--slab 0] [--viewport 1280x800] [--input wheel|key]
 //
+// --input key steps with the up/down arrows (the pane focused) instead of the wheel: Chrome
+// dispatches a key at once, a wheel event with the next animation frame.
 // Two runs: single steps (one wheel notch, wait for its slice to be painted, repeat) give the
 // input-to-paint latency of one slice step; continuous scrolling (a notch every 16 ms) gives
 // the slices painted per second and their latency while input keeps coming. Also reports the
@@ -22,6 +24,7 @@ const dasray = arg('--dasray', path.join(here, '..', 'build', 'release', 'dasray
 const steps = Number(arg('--steps', 40));
 const seconds = Number(arg('--seconds', 4));
 const slab = Number(arg('--slab', 0));
+const input = arg('--input', 'wheel');
 const [vw, vh] = arg('--viewport', '1280x800').split('x').map(Number);
 if (!existsSync(scan)) throw new Error(`no scan at ${scan}: pass --scan FILE`);
 const session = await startSession(dasray, [scan]);
@@ -36,6 +39,9 @@ const axial = await page.evaluate(() => window.dasray.panes.axial.header);
 console.error(`axial slices ${axial.width}x${axial.height}, ${axial.index_count} planes; scrolling`);
 const box = await page.locator('.pane[data-pane="axial"] canvas').boundingBox();
 await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+if (input === 'key') await page.focus('.pane[data-pane="axial"] canvas');
+// One slice towards the higher index (dir < 0, as the wheel's up) or the lower.
+const step = (d) => (input === 'key' ? page.keyboard.press(d < 0 ? 'ArrowUp' : 'ArrowDown') : page.mouse.wheel(0, d * 100));
 const pct = (v, p) => { const s = [...v].sort((a, b) => a - b); return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] : NaN; };
 const framesSince = (n) => page.evaluate((k) => window.dasray.panes.axial.frames.slice(k), n);
 const frameCount = () => page.evaluate(() => window.dasray.panes.axial.frames.length);
@@ -46,7 +52,7 @@ for (let i = 0; i < steps; ++i) {
   const { index, index_count: n } = await page.evaluate(() => window.dasray.panes.axial.header);
   if (index + (dir < 0 ? 1 : -1) < 0 || index + (dir < 0 ? 1 : -1) >= n) dir = -dir;
   const before = await frameCount();
-  await page.mouse.wheel(0, dir * 100);
+  await step(dir);
   await page.waitForFunction((b) => window.dasray.panes.axial.frames.length > b, before, { timeout: 30000 });
 }
 const single = (await framesSince(start)).filter((f) => f.latency != null);
@@ -58,7 +64,7 @@ let k = 0;
 while (Date.now() - t0 < seconds * 1000) {
   const { index, index_count: n } = await page.evaluate(() => window.dasray.panes.axial.header);
   if (index <= 1) dir = 1; else if (index >= n - 2) dir = -1;
-  await page.mouse.wheel(0, -dir * 100);
+  await step(-dir);
   await page.waitForTimeout(16);
   k += 1;
 }
@@ -69,7 +75,7 @@ const f1 = (x) => Number(x.toFixed(1));
 // Fields an older page does not report are left out (null).
 const stats = (v) => { v = v.filter((x) => x != null); return v.length ? { p50: f1(pct(v, 0.5)), p95: f1(pct(v, 0.95)) } : null; };
 const report = {
-  scan: path.basename(scan), slice: `${axial.width}x${axial.height}`, slab_mm: slab, viewport: `${vw}x${vh}`,
+  scan: path.basename(scan), input, slice: `${axial.width}x${axial.height}`, slab_mm: slab, viewport: `${vw}x${vh}`,
   single_step: { steps: single.length, input_to_paint_ms: stats(single.map((f) => f.latency)),
     send_to_paint_ms: stats(single.map((f) => f.round_trip)),
     input_to_handler_ms: stats(single.map((f) => f.handler_delay)), send_to_arrival_ms: stats(single.map((f) => f.arrive_ms)),

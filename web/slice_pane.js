@@ -222,7 +222,7 @@ export function createSlicePane(plane, el, app) {
     const steps = { ArrowUp: 1, ArrowDown: -1, PageUp: 10, PageDown: -10 }[e.key];
     if (!steps) return;
     e.preventDefault();
-    pane.step(steps);
+    pane.step(steps, e.timeStamp || performance.now());
   });
   new ResizeObserver(() => pane.draw()).observe(canvas);
   return pane;
