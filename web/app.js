@@ -31,6 +31,7 @@ let lastStill = null;      // {blob, seq} of the last lossless frame, for "save 
 const latencies = [];      // input-to-paint, ms, recent frames
 const paints = [];         // paint times, for fps
 let lastHeader = null;
+let stillSize = null;      // the canvas size of the last still frame asked for
 
 // Exposed for the browser tests and the benchmark.
 // captureNext: the next moving frame painted is kept (pixels + the state it shows), so the
@@ -248,6 +249,7 @@ function send(moving, inputAt) {
   const { width, height } = canvasSize();
   seq += 1;
   inFlight = { seq, moving, sentAt: performance.now(), inputAt, state: structuredClone(state) };
+  if (!moving) stillSize = { width, height };
   socket.send(JSON.stringify(viewMessage(state, seq, moving, width, height)));
   if (!moving) saveHash();
   drawOrientation($('orientation'), state.az, state.el);
@@ -272,6 +274,7 @@ function redrawSlices() { for (const p of Object.values(panes)) p.draw(); }
 // Over the 3D view: the slice planes and the crosshair point (when "planes in 3D" is on), the
 // crop box's handles and the clip plane (while they are edited).
 function drawOutlines() {
+  if (!lastHeader) return;  // nothing drawn over the view yet
   const overlay = $('view-overlay');
   drawPlaneOutlines(overlay, state && state.planes ? lastHeader : null, Object.values(panes));
   if (!state || !lastHeader || !lastHeader.projection || !info || !info.scan) return;
@@ -667,7 +670,13 @@ function bindControls() {
   $('clip-clear').addEventListener('click', () => { state.clip = null; syncControls(); drawOutlines(); request(false); });
   $('go-reset').addEventListener('click', () => { state.go = null; syncEditor({ keepZoom: true }); request(false); });
   $('go-off').addEventListener('click', () => { state.go = []; syncEditor({ keepZoom: true }); request(false); });
-  new ResizeObserver(() => { request(false); drawOutlines(); }).observe(canvas);
+  // Its first notice comes with the page's first layout, when the still of that size may be on
+  // its way already (the pushed frame's follow-up): a still is asked only for a new size.
+  new ResizeObserver(() => {
+    const { width, height } = canvasSize();
+    if (!stillSize || stillSize.width !== width || stillSize.height !== height) request(false);
+    drawOutlines();
+  }).observe(canvas);
   window.addEventListener('hashchange', () => {
     state = stateFromHash();
     if (!state.cross && info && info.scan) state.cross = centreVoxelWorld(info.scan);

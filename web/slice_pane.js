@@ -101,7 +101,9 @@ export function createSlicePane(plane, el, app) {
 
   pane.draw = () => {
     const dpr = window.devicePixelRatio || 1, w = canvas.clientWidth, h = canvas.clientHeight;
-    if (!w || !h) return;
+    // Before its first slice the pane's black background shows (style.css): no canvas to
+    // allocate and fill while the page's first frame waits.
+    if (!w || !h || !pane.header) return;
     if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
       canvas.width = Math.round(w * dpr);
       canvas.height = Math.round(h * dpr);
