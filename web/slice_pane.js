@@ -10,13 +10,18 @@ import { drawCrosshair, drawInfo, drawLetters, drawMeasurement, drawRoi, drawSca
 import { sliceEncoding, sliceMessage } from './view_state.js';
 
 // The raw pixels of a slice (grey or RGB) as RGBA, written a pixel (32 bits) at a time: the
-// page's share of a scroll step.
-function rawImage(header, bytes) {
-  const n = header.width * header.height, out = new ImageData(header.width, header.height);
+// page's share of a scroll step. Into `reuse` when it has the slice's size (the pane's last
+// one: no 1 MB to allocate and clear per step at 512x512).
+const littleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+function rawImage(header, bytes, reuse) {
+  const n = header.width * header.height;
+  const out = reuse instanceof ImageData && reuse.width === header.width && reuse.height === header.height
+    ? reuse : new ImageData(header.width, header.height);
   const px = new Uint32Array(out.data.buffer);
-  const little = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
-  if (header.channels === 1) {
-    for (let i = 0; i < n; ++i) px[i] = little ? 0xff000000 | (bytes[i] * 0x010101) : (bytes[i] * 0x01010100) | 0xff;
+  if (header.channels === 1 && littleEndian) {
+    for (let i = 0; i < n; ++i) px[i] = 0xff000000 | (bytes[i] * 0x010101);
+  } else if (header.channels === 1) {
+    for (let i = 0; i < n; ++i) px[i] = (bytes[i] * 0x01010100) | 0xff;
   } else {
     const d = out.data;
     for (let i = 0, j = 0; i < n; ++i, j += 3) {
@@ -68,11 +73,11 @@ export function createSlicePane(plane, el, app) {
     // a PNG is decoded by the browser.
     let image, source;
     if (header.format === 'raw') {
-      image = rawImage(header, bytes);
-      // One canvas per pane, reused while the slice size stays (a new one per step costs more
-      // than the copy). Only a newer slice is put in, so the one shown is never overwritten by
-      // an older one.
+      // One canvas (and pixel buffer) per pane, reused while the slice size stays (a new one
+      // per step costs more than the copy). Only a newer slice is put in, so the one shown is
+      // never overwritten by an older one.
       if (header.seq <= pane.painted) { pane.landed(header.seq); return; }
+      image = rawImage(header, bytes, pane.image);
       if (!rawCanvas || rawCanvas.width !== header.width || rawCanvas.height !== header.height)
         rawCanvas = new OffscreenCanvas(header.width, header.height);
       rawCanvas.getContext('2d').putImageData(image, 0, 0);
