@@ -4,7 +4,7 @@
 // transfer-function edit (dragging a point of the opacity curve up) changes it, that a
 // resize re-renders at the new size, that "save PNG" downloads the still frame, and that the
 // view survives a reload through the URL. Screenshots of each step go to --out.
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { args, check, failed, need, needChromium, startServer, stopServer } from './lib.mjs';
 
@@ -57,6 +57,8 @@ try {
     return { seq: f.seq, size: `${f.width}x${f.height}`, sha: [...new Uint8Array(bytes)].map((b) => b.toString(16)).join('') };
   });
   const pushed = await firstFrame(page);
+  const pushedJpeg = await page.evaluate(async () => [...new Uint8Array(await window.dasray.first.blob.arrayBuffer())]);
+  writeFileSync(path.join(opt.out, 'viewer-0-pushed-first-frame.jpg'), Buffer.from(pushedJpeg));  // look at it
   const asking = await browser.newPage({ viewport: { width: 640, height: 480 } });
   await asking.goto(`${server.url}#layout=3d&az=0`);
   await asking.waitForFunction(() => window.dasray.first, null, { timeout: 60000 });
