@@ -99,6 +99,13 @@ TEST(Routes, TokenIsRequiredOffLoopbackAndCheckedExactly) {
   EXPECT_EQ(route("GET", parse_target("/api/info?token=" + token), ctx).status, 200);
   EXPECT_EQ(route("GET", parse_target("/?token=" + token), ctx).status, 200);
   EXPECT_EQ(route("GET", parse_target("/nothing?token=" + token), ctx).status, 404);
+  // The page's own code loads without it (its module imports cannot carry the token), the page
+  // and the API do not.
+  EXPECT_EQ(route("GET", parse_target("/app.js"), ctx).status, 200);
+  EXPECT_EQ(route("GET", parse_target("/view_state.js"), ctx).status, 200);
+  EXPECT_EQ(route("GET", parse_target("/style.css"), ctx).status, 200);
+  EXPECT_EQ(route("GET", parse_target("/index.html"), ctx).status, 403);
+  EXPECT_EQ(route("GET", parse_target("/api/scans"), ctx).status, 403);
 }
 
 TEST(Routes, FilePickerRefusesTraversalWithAClearMessage) {

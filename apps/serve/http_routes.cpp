@@ -128,6 +128,11 @@ bool token_ok(const Target& target, const std::string& required_token) {
 }
 
 Reply route(const std::string& method, const Target& target, ServerContext& ctx) {
+  // The page's scripts and stylesheet need no token: the module imports inside app.js cannot
+  // carry it (the page could not start off loopback), and they are the binary's own files, the
+  // same for everyone, with nothing of a scan in them. The page itself and the API still do.
+  const Asset* code = target.path == "/" || target.path == "/index.html" ? nullptr : find_asset(target.path);
+  if (code && (method == "GET" || method == "HEAD")) return {200, std::string(code->content_type), std::string(code->bytes)};
   if (!token_ok(target, ctx.options().token))
     return refuse(403, "missing or wrong access token: open the URL the server printed (it ends in ?token=...)");
   if (method != "GET" && method != "HEAD") return refuse(405, "only GET is served");
