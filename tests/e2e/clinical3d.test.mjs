@@ -276,7 +276,15 @@ try {
   check((await page.evaluate(() => window.dasray.state.mode)) === 'mip', 'CT-MIP switches to MIP');
   await page.selectOption('#preset', 'CT-Bone');
   check((await page.evaluate(() => window.dasray.state.mode)) === 'das', 'CT-Bone returns to the DAS default');
-  h = await stillAfter(page, h.seq);
+  // The still of the last request sent, not CT-MIP's, which can land after CT-Bone is picked
+  // (seen once at load 10). CT-Bone's still waits behind CT-MIP's if that is in flight and is
+  // sent as CT-MIP's lands, in the same task, so "the still is the newest request's" holds
+  // only for CT-Bone's.
+  await page.waitForFunction(() => {
+    const d = window.dasray, h = d.header;
+    return h && !h.moving && h.seq === d.seq && d.painted.seq === h.seq && d.still && d.still.seq === h.seq;
+  }, null, { timeout: 60000 });
+  h = await page.evaluate(() => window.dasray.header);
   const cli = path.join(dir, 'cli-ct-bone.png');
   execFileSync(opt.dasray, ['render', files.scan, '--preset', 'CT-Bone', '--mode', 'das', '--fit', 'box',
     '--size', `${h.canvas_width}x${h.canvas_height}`, '--azimuth', '0', '--elevation', '0', '-o', cli], { stdio: 'pipe' });
