@@ -45,10 +45,12 @@ TEST(CliBench, RunsATinySpecAndWritesEveryOutput) {
                        &text))
       << text;
   EXPECT_NE(text.find("skipping dataset 'absent'"), std::string::npos) << text;  // optional and missing
-  // The reference, then the three configs taking turns for each of the two repeats.
-  EXPECT_NE(text.find("[1/7] ball/front/reference: ETA"), std::string::npos) << text;
-  EXPECT_NE(text.find("[2/7] ball/front/das (repeat 1/2): ETA"), std::string::npos) << text;
-  EXPECT_NE(text.find("[7/7] ball/front/fixed-0.25 (repeat 2/2): ETA"), std::string::npos) << text;
+  // The reference, then the three configs taking turns: one warm-up round (it measures the peak
+  // memory, so a spec without warm-up gets one), then each of the two repeats.
+  EXPECT_NE(text.find("[ 1/10] ball/front/reference: ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("[ 2/10] ball/front/das (warm-up): ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("[ 5/10] ball/front/das (repeat 1/2): ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("[10/10] ball/front/fixed-0.25 (repeat 2/2): ETA"), std::string::npos) << text;
 
   const json r = read_json(out / "results.json");
   ASSERT_EQ(r["runs"].size(), 4u);  // the reference + three configs

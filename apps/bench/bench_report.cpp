@@ -276,8 +276,9 @@ std::string bench_report_markdown(const json& results) {
   md += "- quality: each image against the dataset+view reference (" + results.value("reference_description", std::string()) +
         "), 8-bit PNGs, whole image, as `dasray compare REF.png IMAGE.png`; difference images show |reference − image| "
         "luma × " + fmt(results.value("difference_gain", 0.0), "%g") + "\n";
-  md += "- peak memory: the process's VmHWM during the timed renders (reset through /proc/self/clear_refs), which "
-        "includes the loaded volume and gradient table\n\n";
+  md += "- peak memory: the process's VmHWM during the last warm-up render (freed heap handed back and the mark "
+        "reset through /proc/self/clear_refs first, so never during a timed render), which includes the loaded volume "
+        "and gradient table\n\n";
   md += "## DAS against fixed-step sampling at equal PSNR\n\n";
   md += "The fixed-step time at DAS's PSNR is interpolated between the two fixed-step runs whose PSNRs bracket it "
         "(linear in PSNR on log time). `>`/`<`: DAS's PSNR is outside the fixed steps tested, so the nearest one "

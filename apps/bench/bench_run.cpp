@@ -187,22 +187,29 @@ struct ConfigRun {
   RenderResult last;
 };
 
-// One render of `run`; a timed one records its stage times, CPU time and peak memory.
-void render_once(ConfigRun& run, const Prepared& data, bool timed) {
+// What a render of `run` is for. The peak memory is measured on its own render, never on a timed
+// one: measuring it hands the freed heap back first (reset_peak_memory), so the render after
+// faults every page of its image and depth in afresh, ~12 ms of a 512² frame on this VM (20 % of
+// a fixed 0.5 frame), which a program rendering frame after frame never pays.
+enum class RenderRole { warm_up, memory, timed };
+
+void render_once(ConfigRun& run, const Prepared& data, RenderRole role) {
   run.last = RenderResult{};  // free the last image first, so the peak is this render's
-  if (!timed) {
+  if (role == RenderRole::warm_up) {
     run.last = render(*data.volume, data.tf, run.params);
-    return;
+  } else if (role == RenderRole::memory) {
+    run.memory_known = reset_peak_memory() && run.memory_known;
+    const double resident_before = resident_memory_mib();
+    run.last = render(*data.volume, data.tf, run.params);
+    const double peak = peak_memory_mib();
+    run.peak_mib = std::max(run.peak_mib, peak);
+    run.render_mib = std::max(run.render_mib, peak - resident_before);
+  } else {
+    const double cpu_start = process_cpu_ms();
+    run.last = render(*data.volume, data.tf, run.params);
+    run.cpu_ms.push_back(process_cpu_ms() - cpu_start);
+    run.times.push_back(run.last.stats.times);
   }
-  run.memory_known = reset_peak_memory() && run.memory_known;
-  const double resident_before = resident_memory_mib();
-  const double cpu_start = process_cpu_ms();
-  run.last = render(*data.volume, data.tf, run.params);
-  run.cpu_ms.push_back(process_cpu_ms() - cpu_start);
-  run.times.push_back(run.last.stats.times);
-  const double peak = peak_memory_mib();
-  run.peak_mib = std::max(run.peak_mib, peak);
-  run.render_mib = std::max(run.render_mib, peak - resident_before);
 }
 
 json record_of(ConfigRun& run, const BenchSpec& spec, const Prepared& data) {
@@ -332,7 +339,7 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
                                                      : d.path.string() + " not found"));
     }
   }
-  const int per_view = 1 + static_cast<int>(spec.configs.size()) * (spec.warmup + spec.repeats);
+  const int per_view = 1 + static_cast<int>(spec.configs.size()) * (std::max(spec.warmup, 1) + spec.repeats);
   Progress progress(static_cast<int>(present.size() * spec.views.size()) * per_view);
   json runs = json::array();
   for (const std::size_t index : present) {
@@ -367,15 +374,18 @@ json run_bench(const BenchSpec& spec, const std::filesystem::path& out_dir) {
         config_runs[i].config = &spec.configs[i];
         config_runs[i].params = params_for(spec.configs[i], spec, *d, view);
       }
-      const int rounds = spec.warmup + spec.repeats;
+      // The warm-up rounds, the last of which measures the peak memory (a spec without warm-up
+      // gets that one round), then the timed ones.
+      const int warm_up = std::max(spec.warmup, 1), rounds = warm_up + spec.repeats;
       for (int round = 0; round < rounds; ++round) {
-        const bool timed = round >= spec.warmup;
-        const std::string label = timed ? " (repeat " + std::to_string(round - spec.warmup + 1) + "/" +
+        const bool timed = round >= warm_up;
+        const RenderRole role = timed ? RenderRole::timed : round == warm_up - 1 ? RenderRole::memory : RenderRole::warm_up;
+        const std::string label = timed ? " (repeat " + std::to_string(round - warm_up + 1) + "/" +
                                               std::to_string(spec.repeats) + ")"
                                         : " (warm-up)";
         for (ConfigRun& run : config_runs) {
           progress.begin(prefix + run.config->name + label);
-          render_once(run, data, timed);
+          render_once(run, data, role);
           if (round == rounds - 1) runs.push_back(finish(run, spec, data, ref_gray, images, relative, *d, view));
           progress.end();
         }

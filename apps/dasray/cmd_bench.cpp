@@ -18,6 +18,7 @@
 #include "commands.h"
 #include "dasray/atomic_file.h"
 #include "dasray/error.h"
+#include "dasray/frame_memory.h"
 
 namespace dasray::cli {
 namespace {
@@ -164,6 +165,10 @@ int run_bench_command(const BenchOptions& o) {
   if (ec || !fs::is_directory(out_dir))
     throw Error(ErrorKind::io, out_dir.string() + ": cannot create the output folder");
 
+  // Frame after frame, as the viewer renders them: each frame's buffers reuse the last one's
+  // pages instead of faulting fresh ones in (~15 ms of a 512² frame on this VM; VTK's caster
+  // keeps its image between frames too).
+  keep_frame_memory_resident();
   const std::string load_before = load_average();
   json results = run_bench(spec, out_dir);
   results["spec"] = o.spec.empty() ? "built-in bench/specs/default.json" : o.spec;

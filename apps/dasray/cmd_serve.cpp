@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "dasray/error.h"
 #include "dasray/names.h"
-#include "frame_memory.h"
+#include "dasray/frame_memory.h"
 #include "http_server.h"
 #include "http_routes.h"
 #include "server_context.h"
@@ -39,7 +39,7 @@ int run_serve(const ServeOptions& o) {
     options.root = std::filesystem::path(o.root);
   }
   if (serve::needs_token(o.host)) options.token = serve::random_token();
-  serve::keep_frame_memory_resident();  // before the render thread faults its heap in
+  keep_frame_memory_resident();  // before the render thread faults its heap in
   serve::ServerContext ctx(options);
   if (!o.source.input.empty() || !o.source.phantom.empty()) {
     const auto start = std::chrono::steady_clock::now();

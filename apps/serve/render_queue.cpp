@@ -1,6 +1,6 @@
 #include "render_queue.h"
 
-#include "frame_memory.h"
+#include "dasray/frame_memory.h"
 
 #include <cstdio>
 #include <exception>

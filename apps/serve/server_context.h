@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "frame_memory.h"
+#include "dasray/frame_memory.h"
 #include "protocol.h"
 #include "render_queue.h"
 #include "scan_store.h"

@@ -1,4 +1,4 @@
-#include "frame_memory.h"
+#include "dasray/frame_memory.h"
 
 #include <memory>
 
@@ -6,7 +6,7 @@
 #include <malloc.h>
 #endif
 
-namespace dasray::serve {
+namespace dasray {
 
 void keep_frame_memory_resident() {
 #if defined(__GLIBC__)
@@ -21,4 +21,4 @@ void prefault_frame_memory(std::size_t bytes) {
   for (std::size_t i = 0; i < bytes; i += 4096) touch[i] = 0;
 }
 
-}  // namespace dasray::serve
+}  // namespace dasray
