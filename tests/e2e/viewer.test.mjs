@@ -51,21 +51,35 @@ try {
 
   // The first frame was pushed by the server when the socket opened (seq 0, before the page
   // asked for anything), and it is the picture the page's own first request gets: a page whose
-  // URL names the default view (az=0: no push) receives the same JPEG.
-  const firstFrame = (p) => p.evaluate(async () => {
-    const f = window.dasray.first, bytes = await crypto.subtle.digest('SHA-256', await f.blob.arrayBuffer());
-    return { seq: f.seq, size: `${f.width}x${f.height}`, sha: [...new Uint8Array(bytes)].map((b) => b.toString(16)).join('') };
+  // URL names the default view (az=0: no push) sends its state's moving view message for the
+  // same canvas on a socket of its own, and receives the same JPEG. (Not that page's first
+  // painted frame: on a slow server its own reduced frame is cancelled by the still.)
+  const sha = async (bytes) => [...new Uint8Array(await crypto.subtle.digest('SHA-256', bytes))].map((b) => b.toString(16)).join('');
+  const pushed = await page.evaluate(async () => {
+    const f = window.dasray.first, bytes = await f.blob.arrayBuffer();
+    return { seq: f.seq, size: `${f.width}x${f.height}`, bytes: [...new Uint8Array(bytes)] };
   });
-  const pushed = await firstFrame(page);
-  const pushedJpeg = await page.evaluate(async () => [...new Uint8Array(await window.dasray.first.blob.arrayBuffer())]);
-  writeFileSync(path.join(opt.out, 'viewer-0-pushed-first-frame.jpg'), Buffer.from(pushedJpeg));  // look at it
+  writeFileSync(path.join(opt.out, 'viewer-0-pushed-first-frame.jpg'), Buffer.from(pushed.bytes));  // look at it
+  const canvas = await page.evaluate(() => [window.dasray.header.canvas_width, window.dasray.header.canvas_height]);
   const asking = await browser.newPage({ viewport: { width: 640, height: 480 } });
   await asking.goto(`${server.url}#layout=3d&az=0`);
   await asking.waitForFunction(() => window.dasray.first, null, { timeout: 60000 });
-  const asked = await firstFrame(asking);
+  const asked = await asking.evaluate(async ([w, h]) => {
+    const { viewMessage } = await import('/view_state.js');
+    const ws = new WebSocket(`ws://${location.host}/ws`);
+    ws.binaryType = 'arraybuffer';
+    await new Promise((resolve) => { ws.onopen = resolve; });
+    const frame = new Promise((resolve) => { ws.onmessage = (e) => { if (typeof e.data !== 'string') resolve(e.data); }; });
+    ws.send(JSON.stringify(viewMessage(window.dasray.state, 1, true, w, h)));
+    const m = await frame;
+    ws.close();
+    const n = new DataView(m).getUint32(0, true), header = JSON.parse(new TextDecoder().decode(new Uint8Array(m, 4, n)));
+    return { seq: header.seq, size: `${header.width}x${header.height}`, bytes: [...new Uint8Array(m, 4 + n)] };
+  }, canvas);
   await asking.close();
-  check(pushed.seq === 0 && asked.seq > 0 && pushed.size === asked.size && pushed.sha === asked.sha,
-    `the pushed first frame (seq ${pushed.seq}, ${pushed.size}) is the page's own first frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushed.sha === asked.sha})`);
+  const [pushedSha, askedSha] = [await sha(new Uint8Array(pushed.bytes)), await sha(new Uint8Array(asked.bytes))];
+  check(pushed.seq === 0 && asked.seq === 1 && pushed.size === asked.size && pushedSha === askedSha,
+    `the pushed first frame (seq ${pushed.seq}, ${pushed.size}) is the page's own first request's frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushedSha === askedSha})`);
 
   // Left-drag orbits.
   await page.mouse.move(320, 240);
