@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "dasray/sampling.h"
+#include "preprocess/range_occupancy.h"
 #include "util/parallel.h"
 
 namespace dasray {
@@ -57,24 +58,11 @@ MacrocellGrid::MacrocellGrid(const Volume& volume)
 }
 
 CellOccupancy::CellOccupancy(const MacrocellGrid& grid, const TfTable& table, const SkipRule& rule) {
-  // opaque_before[i] = how many of entries [0, i) have a non-zero extinction.
-  std::vector<std::uint32_t> opaque_before(table.entries.size() + 1, 0);
-  for (std::size_t i = 0; i < table.entries.size(); ++i)
-    opaque_before[i + 1] = opaque_before[i] + (table.entries[i].a > 0.0f ? 1 : 0);
+  const RangeOccupancy test(table, rule);
   // Three zero bytes after the last cell: the packet core reads a cell's byte with a 32-bit gather.
   occupied_.resize(grid.cell_count() + 3);
   const auto& ranges = grid.ranges();
-  for (std::size_t c = 0; c < ranges.size(); ++c) {
-    const MacrocellGrid::Range r = ranges[c];
-    bool occupied = std::isinf(r.lo) || std::isinf(r.hi);
-    if (!occupied && rule.needs_crossing) occupied = r.lo <= rule.isovalue && rule.isovalue <= r.hi;
-    if (!occupied && rule.needs_opacity) {
-      // table.index is monotonic, so every value in [lo, hi] classifies into [index(lo), index(hi)].
-      const std::uint32_t a = table.index(r.lo), b = table.index(r.hi);
-      occupied = opaque_before[b + 1] - opaque_before[a] > 0;
-    }
-    occupied_[c] = occupied ? 1 : 0;
-  }
+  for (std::size_t c = 0; c < ranges.size(); ++c) occupied_[c] = test.occupied(ranges[c]) ? 1 : 0;
 }
 
 std::size_t CellOccupancy::occupied_count() const {

@@ -1,8 +1,8 @@
 #include "render/cell_levels.h"
 
 #include <algorithm>
-#include <cmath>
 
+#include "preprocess/range_occupancy.h"
 #include "render/empty_space.h"
 
 namespace dasray {
@@ -67,23 +67,14 @@ std::vector<std::uint8_t> cell_levels(const MacrocellGrid& grid, const CellOccup
 
 std::vector<std::uint8_t> occupied_octants(const OctantRanges& octants, const CellOccupancy& occupancy,
                                            const TfTable& table, const SkipRule& rule) {
-  // opaque_before[i] = how many of entries [0, i) have a non-zero extinction (as CellOccupancy).
-  std::vector<std::uint32_t> opaque_before(table.entries.size() + 1, 0);
-  for (std::size_t i = 0; i < table.entries.size(); ++i)
-    opaque_before[i + 1] = opaque_before[i] + (table.entries[i].a > 0.0f ? 1 : 0);
-  const auto occupied = [&](MacrocellGrid::Range r) {
-    if (r.lo > r.hi) return false;                          // past the last voxel: no sample reads it
-    if (std::isinf(r.lo) || std::isinf(r.hi)) return true;  // NaN voxels: {-inf, inf}
-    if (rule.needs_crossing && r.lo <= rule.isovalue && rule.isovalue <= r.hi) return true;
-    return rule.needs_opacity && opaque_before[table.index(r.hi) + 1] - opaque_before[table.index(r.lo)] > 0;
-  };
+  const RangeOccupancy test(table, rule);
   const std::size_t cells = octants.cell_count();
   std::vector<std::uint8_t> bits(cells + 3, 0);
   for (std::size_t c = 0; c < cells; ++c) {
     if (!occupancy.occupied(c)) continue;
     std::uint8_t b = 0;
     for (int o = 0; o < 8; ++o)
-      if (occupied(octants.range(c, o))) b = static_cast<std::uint8_t>(b | (1u << o));
+      if (test.occupied(octants.range(c, o))) b = static_cast<std::uint8_t>(b | (1u << o));
     bits[c] = b;
   }
   return bits;
