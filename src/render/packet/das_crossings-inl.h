@@ -37,10 +37,6 @@ struct DasLanes {
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
 
-// The tile's suspended rays, each in the slot of its ray index (a ray waits at most once at a
-// time): its state after the crossing's step (t, v = the step's far end), the step's near end
-// (ta, va), and two stacks of ray indices: `pending` (the crossing not yet refined) and `ready`
-// (refined, waiting for a lane).
 // march_das's length-corrected opacity of a piece of optical density sigma and `length` mm.
 inline float das_piece_alpha(const RayContext& ctx, float sigma, float length) {
   return (1.0f - std::exp(-sigma * length / ctx.voxel_mm)) * 1.0f;

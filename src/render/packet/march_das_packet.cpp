@@ -322,12 +322,12 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
       if (running[q]) any |= running[q] = stepper.step(lanes[q], *control[q]);
     // Suspended rays' crossings W at a time, and the rest once no lane has a ray; the rays
     // they leave ready wake the parked lanes.
-    if (slots.pending_count < W && (any || slots.pending_count == 0)) {
-      if (!any) break;
-      continue;
+    const auto refine_now = [&] { return slots.pending_count >= W || (!any && slots.pending_count > 0); };
+    if (!refine_now()) {
+      if (any) continue;
+      break;
     }
-    while (slots.pending_count >= W || (!any && slots.pending_count > 0))
-      stepper.refine_crossings(&slots, std::min(W, slots.pending_count));
+    while (refine_now()) stepper.refine_crossings(&slots, std::min(W, slots.pending_count));
     if (slots.ready_count == 0) continue;
     for (int q = 0; q < kDasPackets; ++q) {
       running[q] = true;

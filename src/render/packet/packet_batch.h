@@ -87,7 +87,7 @@ struct FixedScene {
   const RayContext* ctx = nullptr;
   bool mip = false;  // march_mip instead of march_fixed
   // DAS: `gradients` is the step table (always set), `shaded` says whether to shade from it;
-  // the volume serves the scalar samples of single lanes (a new ray's first, the bounded rule's crossings).
+  // the volume serves the scalar samples of single lanes (the bounded rule's and pre-integration's).
   bool shaded = false;
   bool first_hit = false;  // das-iso
   const Volume* volume = nullptr;
