@@ -6,8 +6,9 @@
 //
 // Per step, every busy lane takes one sample: position, trilinear value (four 32-bit gathers,
 // each a pair of x-neighbours), classification (a gather of sigma), optical depth; the
-// lanes whose sample is not transparent then fetch the colour ((r, g) pair, b) and the 8
-// gradient codes (four pairs of x-neighbours), shade and composite. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
+// lanes whose sample is not transparent composite its opacity and queue it: W queued samples
+// are shaded at a time (deferred_shading-inl.h: the colour ((r, g) pair, b), the 8 gradient
+// codes (four pairs of x-neighbours), Blinn-Phong) and their colour added to their rays. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
 // occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.
@@ -30,6 +31,7 @@
 
 #include "render/packet/packet_ops-inl.h"
 #include "render/packet/cell_walk-inl.h"
+#include "render/packet/deferred_shading-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
@@ -88,12 +90,15 @@ class Control {
   void finish(int l) {
     LaneState& s = *s_;
     const int i = s.ray[l];
-    if (mip_ && s.n[l] > 0) {  // march_mip's window
-      float intensity = (s.tau[l] - ctx_.mip_lo) * ctx_.mip_scale;
-      intensity = intensity < 0 ? 0 : (intensity > 1 ? 1 : intensity);
-      s.r[l] = s.g[l] = s.b[l] = s.a[l] = intensity;
-    }
-    out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l], out_->a[i] = s.a[l];
+    if (mip_) {
+      if (s.n[l] > 0) {  // march_mip's window
+        float intensity = (s.tau[l] - ctx_.mip_lo) * ctx_.mip_scale;
+        intensity = intensity < 0 ? 0 : (intensity > 1 ? 1 : intensity);
+        s.r[l] = s.g[l] = s.b[l] = s.a[l] = intensity;
+      }
+      out_->r[i] = s.r[l], out_->g[i] = s.g[l], out_->b[i] = s.b[l];
+    }  // else the colour is DeferredShading's, added to out_ directly
+    out_->a[i] = s.a[l];
     if (s.opaque[l]) ++out_->terminated_early;
     s.ray[l] = -1;
   }
@@ -200,6 +205,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   const CellWalk walk(ctx.skipper);
   const VF dt = hn::Set(df, ctx.step_mm), zero = hn::Zero(df);
   const float* entries = reinterpret_cast<const float*>(table.entries.data());
+  DeferredShading shading(grid, shader, entries, sc.shaded, out);
   const VF term = hn::Set(df, ctx.termination_depth_mm);
   const bool shaded = sc.shaded;
 
@@ -268,11 +274,8 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
           if (is_short[l]) al[l] = 1.0f - std::exp(-sg[l] * ln[l] / ctx.voxel_mm);
         alpha = hn::Load(df, al);
       }
-      VF cr, cg, cb;
-      entry_color(entries, entry4, &cr, &cg, &cb);
-      if (shaded)
-        shader.shade(grid.gradient(cell), hn::Load(df, s.vx), hn::Load(df, s.vy), hn::Load(df, s.vz), &cr, &cg, &cb);
-      composite(draw, alpha, cr, cg, cb, s.r, s.g, s.b, s.a);
+      shading.draw(draw, alpha, hn::Load(di, s.ray), cell, entry4, hn::Load(df, s.vx), hn::Load(df, s.vy),
+                   hn::Load(df, s.vz), s.a);
     }
     // Advance; a lane that turned opaque or ran out of samples goes to its control next step.
     const VI opaque_i = hn::VecFromMask(di, hn::RebindMask(di, opaque));
@@ -287,6 +290,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   while (busy > 0)
     for (int q = 0; q < kPackets; ++q)
       if (running[q] && !(running[q] = step(lanes[q], *controls[q]))) --busy;
+  shading.flush();
 }
 
 template <bool Mip>
