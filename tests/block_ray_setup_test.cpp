@@ -13,6 +13,7 @@
 
 #include "dasray/camera.h"
 #include "dasray/volume.h"
+#include "render/packet/packet_batch.h"
 #include "render/shading.h"
 
 using namespace dasray;
@@ -37,9 +38,12 @@ Mat3 rotation(double a, double b) {  // about z by a, then about x by b
   return r;
 }
 
-}  // namespace
+// Lifts a forced dispatch target at the end of a test, however it ends.
+struct AnyTarget {
+  ~AnyTarget() { packet::force_target("auto"); }
+};
 
-TEST(BlockRaySetup, MatchesThePerRaySetUpBitForBit) {
+void expect_random_views_match() {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(0, 1);
   int hits = 0, misses = 0;
@@ -102,6 +106,25 @@ TEST(BlockRaySetup, MatchesThePerRaySetUpBitForBit) {
   }
   EXPECT_GT(hits, 1000);
   EXPECT_GT(misses, 100);  // the views' edges miss the box
+}
+
+}  // namespace
+
+TEST(BlockRaySetup, MatchesThePerRaySetUpBitForBit) { expect_random_views_match(); }
+
+// setup() runs the loops compiled for the best target: each one the CPU has must give the same
+// doubles (no contraction, no reassociation in any of them).
+TEST(BlockRaySetup, EveryDispatchTargetMatches) {
+  const AnyTarget restore;
+  int targets = 0;
+  for (const char* target : {"avx2", "avx512"}) {
+    if (!packet::force_target(target)) continue;  // not on this CPU
+    SCOPED_TRACE(target);
+    ++targets;
+    expect_random_views_match();
+    if (HasFatalFailure()) return;
+  }
+  if (targets == 0) GTEST_SKIP() << "no AVX2 or AVX-512 on this CPU: only the baseline target runs";
 }
 
 // Axis-aligned rays: a zero direction component takes intersect_box's

@@ -5,8 +5,9 @@
 // direction matrix, the spacing) read once, nothing called out of line, and each step a loop
 // over the block's pixels with selects instead of branches, which the compiler can vectorise.
 // The per-ray path keeps the originals as the reference; the packet core's tests compare the
-// two paths' images bit for bit. No FMA: this file is built for the baseline target, where
-// nothing can be contracted.
+// two paths' images bit for bit. setup() runs the loops compiled for the best SIMD target
+// (packet/block_ray_setup.cpp, through Highway's dispatch: 4 or 8 doubles a vector instead of
+// SSE2's 2), built with -ffp-contract=off as the packet core is, so no FMA changes a result.
 #include <cmath>
 #include <limits>
 #if defined(__SSE2__)
@@ -48,7 +49,11 @@ class BlockRaySetup {
         view_from_world_(world_from_index_gradient.transposed()) {}
 
   // Sets up pixels [bx, bx + 4) x [by, by + 4); the caller drops those outside the image.
-  void setup(int bx, int by, BlockRays* r) const {
+  void setup(int bx, int by, BlockRays* r) const;
+
+  // setup()'s body, inlined into each target's copy (kept inline so a target's code is generated
+  // where it is inlined).
+  [[gnu::always_inline]] inline void setup_here(int bx, int by, BlockRays* r) const {
     constexpr int n = kSetupBlock;
     camera_rays(bx, by, r);
     index_rays(r);
@@ -64,7 +69,7 @@ class BlockRaySetup {
 
  private:
   // Camera::ray.
-  void camera_rays(int bx, int by, BlockRays* r) const {
+  [[gnu::always_inline]] inline void camera_rays(int bx, int by, BlockRays* r) const {
     const Camera& c = camera_;
     const double width = c.width(), height = c.height(), hw = c.half_width(), hh = c.half_height();
     double u[kSetupBlock], v[kSetupBlock];
@@ -101,7 +106,7 @@ class BlockRaySetup {
 
   // std::sqrt in place. Without -fno-math-errno the compiler keeps std::sqrt scalar (it may set
   // errno), so on x86 the lanes go through SSE2's sqrtpd; both are IEEE correctly rounded.
-  static void square_roots(double* x) {
+  [[gnu::always_inline]] inline static void square_roots(double* x) {
 #if defined(__SSE2__)
     for (int k = 0; k < kSetupBlock; k += 2) _mm_storeu_pd(x + k, _mm_sqrt_pd(_mm_loadu_pd(x + k)));
 #else
@@ -110,7 +115,7 @@ class BlockRaySetup {
   }
 
   // to_index: div(index_from_world * (origin - origin_mm), spacing), then to float.
-  void index_rays(BlockRays* r) const {
+  [[gnu::always_inline]] inline void index_rays(BlockRays* r) const {
     constexpr int n = kSetupBlock;
     const Mat3& m = index_from_world_;
     const Vec3 s = spacing_, c = origin_mm_;
@@ -129,7 +134,7 @@ class BlockRaySetup {
   // intersect_box of the index ray (in double) with the frame's box: the slab test with the
   // branches as selects (a zero direction tests containment and leaves t0, t1; the swap
   // happens only where near > far, as std::swap under that test does, NaN included).
-  void intersect(BlockRays* r) const {
+  [[gnu::always_inline]] inline void intersect(BlockRays* r) const {
     constexpr int n = kSetupBlock;
     double t0[kSetupBlock], t1[kSetupBlock];
     bool miss[kSetupBlock];
