@@ -24,6 +24,42 @@ HWY_BEFORE_NAMESPACE();
 namespace dasray::packet {
 namespace HWY_NAMESPACE {
 
+// Moves the lanes of a mask to the front of a vector, in order (the rest undefined). AVX-512 has
+// it in one instruction (hn::Compress); Highway 1.0.3's AVX2 Compress copies its 1 KiB index
+// table onto the stack at every call (+28 % a frame here), so on AVX2 the lanes' numbers are
+// gathered once and each vector permuted by them.
+class ToFront {
+ public:
+  explicit ToFront(MF mask) {
+#if HWY_TARGET != HWY_AVX2
+    mask_ = mask;
+#else
+    alignas(64) std::int32_t lane[kMaxLanes] = {};  // past the mask's lanes: lane 0, any lane will do
+    int n = 0;
+    for_each_lane(DF(), mask, [&](int l) { lane[n++] = l; });
+    to_front_ = hn::SetTableIndices(DF(), lane);
+#endif
+  }
+  HWY_INLINE VF operator()(VF v) const {
+#if HWY_TARGET == HWY_AVX2
+    return hn::TableLookupLanes(v, to_front_);
+#else
+    return hn::Compress(v, mask_);
+#endif
+  }
+  HWY_INLINE VI operator()(VI v) const {
+    const DF df;
+    return hn::BitCast(DI(), (*this)(hn::BitCast(df, v)));
+  }
+
+ private:
+#if HWY_TARGET == HWY_AVX2
+  decltype(hn::SetTableIndices(DF(), static_cast<const std::int32_t*>(nullptr))) to_front_;
+#else
+  MF mask_;
+#endif
+};
+
 class DeferredShading {
  public:
   // Adds the shaded colours to out->r, g, b (which start at 0 for every ray of the batch).
@@ -38,14 +74,16 @@ class DeferredShading {
     const VF acc_a = hn::Load(df, a);
     const VF w = hn::Mul(hn::Sub(hn::Set(df, 1.0f), acc_a), alpha);
     hn::Store(hn::IfThenElse(draw, hn::Add(acc_a, w), acc_a), df, a);
-    const auto m = hn::RebindMask(di, draw);
-    // Compress into registers, then a full-vector store: the queue has room for it.
-    const auto put_i = [&](VI v, std::int32_t* q) { hn::StoreU(hn::Compress(v, m), di, q + count_); };
-    const auto put_f = [&](VF v, float* q) { hn::StoreU(hn::Compress(v, draw), df, q + count_); };
+    // Each field with the drawing lanes moved to the front, stored whole (the queue has room for
+    // a full vector past its end).
+    const ToFront to_front(draw);
+    const auto put_i = [&](VI v, std::int32_t* q) { hn::StoreU(to_front(v), di, q + count_); };
+    const auto put_f = [&](VF v, float* q) { hn::StoreU(to_front(v), df, q + count_); };
     put_i(ray, ray_), put_i(cell.index, index_), put_i(entry4, entry4_);
     put_f(cell.u, u_), put_f(cell.v, v_), put_f(cell.w, w_);
     put_f(vx, vx_), put_f(vy, vy_), put_f(vz, vz_), put_f(w, weight_);
-    count_ += static_cast<int>(hn::CountTrue(df, draw));
+    const int queued = static_cast<int>(hn::CountTrue(df, draw));
+    count_ += queued;
     const int W = static_cast<int>(hn::Lanes(df));
     if (count_ >= W) shade_first(W);
   }
