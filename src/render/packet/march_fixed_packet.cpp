@@ -8,8 +8,9 @@
 // each a pair of x-neighbours), classification (a gather of sigma), optical depth; the
 // lanes whose sample is not transparent composite its opacity and queue it: W queued samples
 // are shaded at a time (deferred_shading-inl.h: the colour ((r, g) pair, b), the 8 gradient
-// codes (four pairs of x-neighbours), Blinn-Phong) and their colour added to their rays. The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its
-// occupancy byte, its exit and the lattice sample past it, for every lane at a cell's end);
+// codes (four pairs of x-neighbours), Blinn-Phong) and their colour added to their rays.
+// The macrocell walk runs in lanes too (cell_walk-inl.h: the cell, its occupancy byte, its
+// exit and the lattice sample past it, for every lane at a cell's end);
 // entering, finishing and taking the next ray run per lane in scalar code, only for the
 // lanes whose ray ended.
 #include <cmath>
