@@ -13,6 +13,7 @@
 #include "dasray/phantom.h"
 #include "dasray/render.h"
 #include "packet_test_support.h"
+#include "render/packet/das_alpha.h"
 
 namespace dasray {
 namespace {
@@ -148,6 +149,26 @@ TEST(PacketCore, PhantomMatchesScalarAndIsThreadCountIndependent) {
 // last one, inside the code table's padding. These volumes have 699 050 voxels, so the table
 // with its padding fills one 2 MiB page exactly and a read past the padding leaves the
 // allocation (ASan reports it); the camera frames the far corner, where those reads happen.
+// DAS's piece opacity takes expf in lanes (das_alpha-inl.h): std::exp's bits on each target,
+// over the arguments DAS gives it (-88.7 .. -0, every 97th float) and the positive floats up to 88.
+TEST(PacketCore, LaneExpfIsStdExpBitForBit) {
+  Restore restore;
+  for (const char* target : {"avx2", "avx512"}) {
+    if (!set_packet_target(target)) continue;
+    const std::int64_t negative = packet::expf_lane_mismatches(0x80000000u, 0xc2b17218u, 97);
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 28)
+    EXPECT_GE(negative, 0) << target << ": glibc's expf, yet the lanes fell back to std::exp";
+#endif
+    if (negative < 0) {
+      std::printf("%s: std::exp per lane (no FMA lanes, or a libm other than glibc's FMA expf)\n", target);
+      continue;
+    }
+    EXPECT_EQ(negative, 0) << target;
+    EXPECT_EQ(packet::expf_lane_mismatches(0x00000000u, 0x42b17218u, 997), 0) << target;
+    std::printf("%s: the lane expf is std::exp bit for bit on every 97th float of -88.7 .. -0\n", target);
+  }
+}
+
 TEST(PacketCore, PairGathersAtTheLastVoxelStayInsideTheCodeTable) {
   Restore restore;
   if (!packet_core_available()) GTEST_SKIP() << "no AVX2: the packet core is not used on this CPU";

@@ -18,6 +18,7 @@
 
 #include <hwy/highway.h>
 
+#include "render/packet/das_alpha-inl.h"
 #include "render/packet/hit_queue-inl.h"
 #include "render/packet/packet_ops-inl.h"
 
@@ -36,11 +37,6 @@ struct DasLanes {
   alignas(64) float tau[kMaxLanes], r[kMaxLanes], g[kMaxLanes], b[kMaxLanes], a[kMaxLanes], depth[kMaxLanes];
   alignas(64) float ix[kMaxLanes], iy[kMaxLanes], iz[kMaxLanes];  // RayInverse, for the cell walk
 };
-
-// march_das's length-corrected opacity of a piece of optical density sigma and `length` mm.
-inline float das_piece_alpha(const RayContext& ctx, float sigma, float length) {
-  return (1.0f - std::exp(-sigma * length / ctx.voxel_mm)) * 1.0f;
-}
 
 // One DAS ray's marching state from index i of `from` to index j of `to`: a lane (DasLanes) or
 // a suspended ray (DasSlots), whose fields share their names. done and opaque are not copied:
@@ -94,8 +90,8 @@ struct DasSlots {
 // Refines the last n (<= W) pending crossings and draws their pieces: march_das's
 // add_piece(t, c - t, index(v)), then, unless that made the ray opaque,
 // add_piece(c, tn - c, index(vn)); each piece's optical depth, termination, classification,
-// Blinn-Phong from the gradient table (when `shaded`), length-corrected opacity (std::exp per
-// lane, as march_das) and "over", as the march's plain pieces do them.
+// Blinn-Phong from the gradient table (when `shaded`), length-corrected opacity (std::exp's
+// bits, das_alpha-inl.h) and "over", as the march's plain pieces do them.
 template <class T>
 void refine_das_crossings(const FixedScene& sc, const Grid& grid, const Shader& shader, int n, DasSlots* slots,
                           BatchOut* out) {
@@ -125,6 +121,7 @@ void refine_das_crossings(const FixedScene& sc, const Grid& grid, const Shader& 
   hn::Store(gather(z.a), df, a);
   VF tau = gather(z.tau);
   MF done = hn::FirstN(df, 0);
+  const PieceAlpha piece_alpha(ctx);
   // One piece [t_piece, t_piece + len) of value `value`, for the lanes not yet opaque.
   auto piece = [&](VF t_piece, VF len, VF value) {
     const MF live = hn::Not(done);
@@ -134,11 +131,7 @@ void refine_das_crossings(const FixedScene& sc, const Grid& grid, const Shader& 
     done = hn::Or(done, hn::And(live, hn::Ge(tau, term)));
     const MF draw = hn::And(live, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
     if (hn::AllFalse(df, draw)) return;
-    alignas(64) float alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
-    hn::Store(sigma, df, sigma_l);
-    hn::Store(len, df, len_l);
-    hn::Store(zero, df, alpha_l);
-    for_each_lane(df, draw, [&](int l) { alpha_l[l] = das_piece_alpha(ctx, sigma_l[l], len_l[l]); });
+    const VF alpha = piece_alpha(draw, sigma, len);
     VF cr, cg, cb;
     entry_color(entries, entry4, &cr, &cg, &cb);
     if (sc.shaded) {
@@ -146,7 +139,7 @@ void refine_das_crossings(const FixedScene& sc, const Grid& grid, const Shader& 
                                   hn::Add(o[2], hn::Mul(d[2], t_piece)));
       shader.shade(grid.gradient(at), view[0], view[1], view[2], &cr, &cg, &cb);
     }
-    composite(draw, hn::Load(df, alpha_l), cr, cg, cb, r, g, b, a);
+    composite(draw, alpha, cr, cg, cb, r, g, b, a);
   };
   piece(ta, hn::Sub(c, ta), va);
   piece(c, hn::Sub(tb, c), vb);

@@ -5,17 +5,19 @@
 // and compiled with contraction off, so it gives march_das's image bit for bit.
 //
 // Per step, in SIMD: the macrocell walk (cell_walk-inl.h), eq. 8's derivative, eq. 9's clamp,
-// the material cap, the next position, its value (four pair gathers) and nearest gradient,
-// and the piece up to it (classification, optical depth, Blinn-Phong from the gradient
-// table, "over"). Per lane in scalar code, only for the lanes a mask names: entering,
-// finishing, resuming and taking the next ray, and the length-corrected opacity (std::exp, as
-// march_das). A step that brackets a crossing hands its ray on (das-iso: hit_queue-inl.h;
-// composite: suspended, das_crossings-inl.h), and the crossings are refined (Algorithm 1) and
-// drawn W at a time in lanes too.
+// the material cap (from the table's absorbing runs, no gather), the next position, its value
+// (four pair gathers) and nearest gradient, and the piece up to it (classification, optical
+// depth, Blinn-Phong from the gradient table, the length-corrected opacity with std::exp's
+// bits (das_alpha-inl.h), "over"). Per lane in scalar code, only for the lanes a mask names:
+// entering, finishing, resuming and taking the next ray. A step that brackets a crossing
+// hands its ray on (das-iso: hit_queue-inl.h; composite: suspended, das_crossings-inl.h), and
+// the crossings are refined (Algorithm 1) and drawn W at a time in lanes too.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
+#include "das_alpha.h"
 #include "packet_batch.h"
 #include "../empty_space.h"
 #include "../march.h"
@@ -77,8 +79,6 @@ class DasControl {
     else slots_->suspend(s_, l, t, v);
   }
 
-  float piece_alpha(float sigma, float length) const { return das_piece_alpha(ctx_, sigma, length); }
-
  private:
   void load(int l, int i) {
     DasLanes& s = *s_;
@@ -137,7 +137,7 @@ template <class T>
 class DasStepper {
  public:
   DasStepper(const FixedScene& sc, BatchOut* out)
-      : sc_(sc), ctx_(*sc.ctx), out_(out), walk_(ctx_.skipper), grid_(sc), shader_(ctx_) {
+      : sc_(sc), ctx_(*sc.ctx), out_(out), walk_(ctx_.skipper), grid_(sc), shader_(ctx_), alpha_(ctx_) {
     const DF df;
     entries_ = reinterpret_cast<const float*>(ctx_.table->entries.data());
     iso_ = hn::Set(df, ctx_.isovalue);
@@ -146,6 +146,12 @@ class DasStepper {
     d2_ = hn::Set(df, ctx_.das_d2_mm / ctx_.voxel_mm);
     material_ = hn::Set(df, ctx_.das_material_mm);
     term_ = hn::Set(df, ctx_.termination_depth_mm);
+    runs_ = sc.absorbing_runs;
+    const DI di;
+    for (int k = 0; k < std::max(runs_, 0); ++k) {
+      run_lo_[k] = hn::Set(di, sc.absorbing_lo[k]);
+      run_hi_[k] = hn::Set(di, sc.absorbing_hi[k]);
+    }
   }
 
   HWY_INLINE bool step(DasLanes& s, DasControl& control) const {
@@ -186,10 +192,21 @@ class DasStepper {
                                           hn::Mul(hn::Load(df, s.gy), hn::Mul(dy, voxel))),
                                   hn::Mul(hn::Load(df, s.gz), hn::Mul(dz, voxel)));
     VF step = hn::Mul(das_step_lanes(iso, v, derivative, d1_, d2_), voxel);
+    // The material cap needs only whether the entry absorbs: with the table's absorbing runs
+    // that is a few compares, and sigma itself (a gather) is read off the step chain, for
+    // composite pieces, and only when some lane absorbs.
     const VI entry = table_index(table, v);
     const VI entry4 = hn::ShiftLeft<2>(entry);
-    const VF sigma = entry_sigma(entries_, entry4);
-    step = hn::IfThenElse(hn::Gt(sigma, zero), hn::Min(step, material_), step);
+    VF sigma = zero;
+    MF absorbs;
+    if (runs_ < 0) {
+      sigma = entry_sigma(entries_, entry4);
+      absorbs = hn::Gt(sigma, zero);
+    } else {
+      absorbs = absorbing(entry);
+      if (!sc_.first_hit && !hn::AllFalse(df, absorbs)) sigma = entry_sigma(entries_, entry4);
+    }
+    step = hn::IfThenElse(absorbs, hn::Min(step, material_), step);
     const VF jump = hn::Load(df, s.jump);
     step = hn::IfThenElse(hn::Gt(jump, step), jump, step);
     // The next sample: its value and the gradient of the step after, fetched together.
@@ -214,11 +231,7 @@ class DasStepper {
       hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
       const MF draw = hn::And(plain, hn::And(hn::Gt(sigma, zero), hn::Gt(len, zero)));
       if (!hn::AllFalse(df, draw)) {
-        alignas(64) float alpha_l[kMaxLanes], sigma_l[kMaxLanes], len_l[kMaxLanes];
-        hn::Store(sigma, df, sigma_l);
-        hn::Store(len, df, len_l);
-        hn::Store(zero, df, alpha_l);
-        for_each_lane(df, draw, [&](int l) { alpha_l[l] = control.piece_alpha(sigma_l[l], len_l[l]); });
+        const VF alpha = alpha_(draw, sigma, len);
         VF cr, cg, cb;
         entry_color(entries_, entry4, &cr, &cg, &cb);
         if (sc_.shaded) {
@@ -226,7 +239,7 @@ class DasStepper {
           shader_.shade(grid_.gradient(grid_.locate(px, py, pz)), hn::Load(df, s.vx), hn::Load(df, s.vy),
                         hn::Load(df, s.vz), &cr, &cg, &cb);
         }
-        composite(draw, hn::Load(df, alpha_l), cr, cg, cb, s.r, s.g, s.b, s.a);
+        composite(draw, alpha, cr, cg, cb, s.r, s.g, s.b, s.a);
       }
     }
     // Advance every busy lane, then hand the crossing ones' rays on to be refined in lanes.
@@ -252,6 +265,16 @@ class DasStepper {
   }
 
  private:
+  // Whether each lane's table entry has sigma > 0, from the table's absorbing runs; a lane
+  // whose entry lies outside them reads sigma 0 (find_absorbing_runs).
+  HWY_INLINE MF absorbing(VI entry) const {
+    const DF df;
+    MF in = hn::RebindMask(df, hn::Lt(entry, hn::Zero(DI())));  // none: entries are >= 0
+    for (int k = 0; k < runs_; ++k)
+      in = hn::Or(in, hn::RebindMask(df, hn::AndNot(hn::Lt(entry, run_lo_[k]), hn::Not(hn::Gt(entry, run_hi_[k])))));
+    return in;
+  }
+
   // The lanes of `at` that have a ray: a fresh step floor, and a cell visit where t has
   // reached the cell's exit.
   HWY_INLINE void walk_cells(DasLanes& s, MF at) const {
@@ -279,8 +302,11 @@ class DasStepper {
   const CellWalk walk_;
   const Grid grid_;
   const Shader shader_;
+  const PieceAlpha alpha_;
   const float* entries_;
   VF iso_, voxel_, d1_, d2_, material_, term_;
+  int runs_;
+  VI run_lo_[FixedScene::kMaxAbsorbingRuns], run_hi_[FixedScene::kMaxAbsorbingRuns];
 };
 
 // Two packets march a tile together, stepped in turn: one packet's step chain waits on the
@@ -337,6 +363,27 @@ void MarchDasT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   if (hits.count > 0) stepper.refine_first_hits(&hits);
 }
 
+std::int64_t ExpfLaneMismatches(std::uint32_t from_bits, std::uint32_t to_bits, std::uint32_t stride) {
+#if DASRAY_DAS_EXPF_LANES
+  if (!expf_lanes_match_libm()) return -1;
+  const int W = static_cast<int>(hn::Lanes(DF()));
+  float x[kMaxLanes];
+  std::int64_t bad = 0;
+  for (std::uint64_t b = from_bits; b <= to_bits;) {
+    int n = 0;
+    for (; n < W && b <= to_bits; ++n, b += stride) {
+      const auto bits = static_cast<std::uint32_t>(b);
+      std::memcpy(&x[n], &bits, sizeof bits);
+    }
+    bad += expf_lane_mismatches(x, n);
+  }
+  return bad;
+#else
+  (void)from_bits, (void)to_bits, (void)stride;
+  return -1;
+#endif
+}
+
 void MarchDas(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
   if (scene.voxel_bytes == 1) MarchDasT<std::uint8_t>(scene, batch, out);
   else if (scene.is_signed) MarchDasT<std::int16_t>(scene, batch, out);
@@ -351,6 +398,33 @@ HWY_AFTER_NAMESPACE();
 namespace dasray::packet {
 
 HWY_EXPORT(MarchDas);
+HWY_EXPORT(ExpfLaneMismatches);
+
+std::int64_t expf_lane_mismatches(std::uint32_t from_bits, std::uint32_t to_bits, std::uint32_t stride) {
+  return HWY_DYNAMIC_DISPATCH(ExpfLaneMismatches)(from_bits, to_bits, stride);
+}
+
+void find_absorbing_runs(const TfTable& table, FixedScene* scene) {
+  scene->absorbing_runs = -1;
+  int runs = 0;
+  const int n = static_cast<int>(table.entries.size());
+  for (int i = 0; i < n;) {
+    const float sigma = table.entries[static_cast<std::size_t>(i)].a;
+    if (!(sigma > 0.0f)) {
+      if (sigma != 0.0f) return;  // NaN or negative: the march gathers sigma as before
+      ++i;
+      continue;
+    }
+    if (runs == FixedScene::kMaxAbsorbingRuns) return;
+    int j = i;
+    while (j + 1 < n && table.entries[static_cast<std::size_t>(j + 1)].a > 0.0f) ++j;
+    scene->absorbing_lo[runs] = i;
+    scene->absorbing_hi[runs] = j;
+    ++runs;
+    i = j + 1;
+  }
+  scene->absorbing_runs = runs;
+}
 
 void march_das(const FixedScene& scene, const RayBatch& batch, BatchOut* out) {
   HWY_DYNAMIC_DISPATCH(MarchDas)(scene, batch, out);

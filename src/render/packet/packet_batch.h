@@ -93,7 +93,18 @@ struct FixedScene {
   const Volume* volume = nullptr;
   const GradientTable* gradient_table = nullptr;
   int voxel_bytes = 2;  // 1: uint8 voxels; 2: int16 / uint16 (is_signed)
+  // DAS: the classification table's entries with sigma > 0 as index ranges [absorbing_lo[k],
+  // absorbing_hi[k]], k < absorbing_runs (find_absorbing_runs), so a step's material cap
+  // compares its entry instead of gathering sigma; -1: the march gathers sigma.
+  static constexpr int kMaxAbsorbingRuns = 4;
+  int absorbing_runs = -1;
+  std::int32_t absorbing_lo[kMaxAbsorbingRuns] = {}, absorbing_hi[kMaxAbsorbingRuns] = {};
 };
+
+// Sets scene->absorbing_runs and the ranges from `table`: the maximal runs of entries with
+// sigma > 0, if there are at most kMaxAbsorbingRuns and every other entry's sigma is zero
+// (so a piece with it adds exactly nothing); otherwise -1.
+void find_absorbing_runs(const TfTable& table, FixedScene* scene);
 
 // Whether a SIMD target the packet core was built for (AVX2, AVX-512) runs on this CPU.
 bool fixed_available();
