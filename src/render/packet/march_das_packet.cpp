@@ -309,13 +309,15 @@ class DasStepper {
   VI run_lo_[FixedScene::kMaxAbsorbingRuns], run_hi_[FixedScene::kMaxAbsorbingRuns];
 };
 
-// Two packets march a tile together, stepped in turn: one packet's step chain waits on the
-// gathers of its next sample (value and gradient, usually cache misses), and the other's step
-// fills that wait (native Cranium, DAS: +14 % samples per core; a third packet added nothing
-// and cost lane use, docs/PERFORMANCE.md). Rays go to whichever lane frees first; each ray's
-// result is its own, so the image does not depend on that.
+// The packets that march a tile together, stepped in turn (rays go to whichever lane frees
+// first; each ray's result is its own, so the image does not depend on that). Two once filled
+// one packet's wait on its next sample's gathers with the other's step (round 6: +14 % samples
+// per core, with the crossings and the opacity still scalar); since those went into lanes, a
+// step is too long for the out-of-order window to overlap two, and one packet measures
+// 0.95-1.0x the CPU time of two on every volume, with lane use 0.95 instead of 0.93
+// (docs/PERFORMANCE.md, issue 12 round 8).
 #ifndef DASRAY_DAS_PACKETS
-#define DASRAY_DAS_PACKETS 2
+#define DASRAY_DAS_PACKETS 1
 #endif
 constexpr int kDasPackets = DASRAY_DAS_PACKETS;
 
