@@ -160,7 +160,7 @@ class PieceAlpha {
  private:
   const RayContext& ctx_;
   VF voxel_;
-  bool lanes_ = false;
+  [[maybe_unused]] bool lanes_ = false;  // read only on targets with FMA lanes
 };
 
 }  // namespace HWY_NAMESPACE
