@@ -227,7 +227,7 @@ bool packet_scene_for(const Field& field, const Volume& volume, const RayContext
     scene->volume = &volume;
     scene->gradient_table = table;
     scene->voxel_bytes = static_cast<int>(sizeof(*g.voxels));
-    if (das && !bounded) packet::find_absorbing_runs(*ctx.table, scene);
+    if (das && !bounded && ctx.table) packet::find_absorbing_runs(*ctx.table, scene);
     return true;
   }
   return false;
