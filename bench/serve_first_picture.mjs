@@ -45,7 +45,7 @@ for (let i = 0; i < loads; ++i) {
     const fp = performance.getEntriesByType('paint').find((e) => e.name === 'first-paint');
     const onScreen = (at) => Math.max(at, fp ? fp.startTime : 0);
     return { first_frame_ms: onScreen(first.at), first_frame: first.width + 'x' + first.height + (first.moving ? ' moving' : '') +
-        (first.pushed ? ' pushed' : ''),
+        (first.firstImage ? ' first image' : ''),
       first_render_ms: first.render_ms, still_ms: onScreen(still.at), still_render_ms: still.render_ms,
       slices_ms: Math.max(...['axial', 'coronal', 'sagittal'].map((p) => window.dasray.panes[p].frames[0].at)),
       first_paint_ms: fp ? fp.startTime : null,

@@ -15,6 +15,8 @@ import { HANDLE_PX, clipFacingCamera, clipPolygon, clipCentre, dragClip, dragFac
   rotateClip, roundedCrop } from './handles3d.js';
 import { project } from './plane_outlines.js';
 
+performance.mark('dasray-app');  // bench/serve_first_picture.mjs: when the modules run
+
 const $ = (id) => document.getElementById(id);
 const canvas = $('view');
 const ctx2d = canvas.getContext('2d');
@@ -76,27 +78,26 @@ function message(text) { $('message').textContent = text || ''; }
 
 // ---- connection ---------------------------------------------------------------------------
 // The first socket and /api/info were opened by index.html's boot script while the modules
-// loaded (window.dasrayBoot), and the server pushes the first frame on that socket (seq 0, a
-// reduced frame of the default view) when the page's URL names no view; later sockets (a
-// reconnect) are opened here.
+// loaded (window.dasrayBoot), and, when the page's URL names no view, the boot script loaded the
+// first picture as an image (a reduced frame of the default view, /api/first.jpg) that the
+// browser painted in the 3D pane; later sockets (a reconnect) are opened here.
 const boot = window.dasrayBoot || null;
 
 function connect(first = null) {
   const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
   socket = first ? first.socket : new WebSocket(url);
   socket.binaryType = 'arraybuffer';
-  // `awaited`: the boot socket's pushed first frame is the request in flight.
-  const opened = async (awaited = false) => {
+  const opened = async () => {
     // bench/serve_first_picture.mjs reads the marks (the boot script marks its socket's open)
     if (!performance.getEntriesByName('dasray-socket-open').length) performance.mark('dasray-socket-open');
     await infoLoaded;  // the socket opens while /api/info loads: the requests need its state
     for (const p of Object.values(panes)) p.inFlight = null;
-    if (!awaited) { inFlight = null; requestFirst(); }
+    if (!inFlight || !inFlight.firstImage) askFirst();
     requestSlices();
   };
-  socket.onopen = () => opened();
+  socket.onopen = opened;
   socket.onclose = () => {
-    if (inFlight && inFlight.pushed) inFlight = null;
+    if (inFlight && inFlight.firstImage) inFlight = null;
     message('disconnected; retrying…');
     setTimeout(connect, 1000);
   };
@@ -105,32 +106,50 @@ function connect(first = null) {
   if (!first) return;
   // The boot script's socket, taken over once /api/info gave the state: what it kept is
   // handled here, in order.
-  const awaited = first.push && pushShowsState();
-  if (awaited) awaitPushed(first);
+  if (first.image) adoptFirstImage(first);
   for (const e of first.queue.splice(0)) receive(e);
-  if (socket.readyState === WebSocket.OPEN) opened(awaited);
-  else if (socket.readyState === WebSocket.CONNECTING) socket.onopen = () => opened(awaited);
-  else socket.onclose();
+  if (socket.readyState === WebSocket.OPEN) opened();
+  else if (socket.readyState !== WebSocket.CONNECTING) socket.onclose();
 }
 
-// Whether the pushed frame (the server's defaults) is the picture of the state the URL gave.
-function pushShowsState() {
+// Whether the first image (the server's defaults) is the picture of the state the URL gave.
+function firstImageShowsState() {
   const shown = (s) => JSON.stringify(viewMessage(s, 0, true, 0, 0));
   return shown(state) === shown(parseHash(''));
 }
 
-// The pushed frame is the request in flight; the still one follows when it lands (a still
-// asked meanwhile waits: it would cancel the reduced frame on the server). The boot script
-// may have painted it already, else app.js paints it as any frame.
-function awaitPushed(first) {
-  inFlight = { seq: 0, moving: true, sentAt: 0, inputAt: 0, state: structuredClone(state), pushed: true };
-  wanted = { moving: false, inputAt: performance.now() };
-  first.onFirst = (f) => {
-    if (!inFlight || !inFlight.pushed) return;
-    if (f.blob && probe.painted.seq < 0) shown(f.header, inFlight, f.at, f.blob);
-    landed();
-  };
-  if (first.first) first.onFirst(first.first);
+// The first picture of a connection: after the boot's first image, the still frame; else a
+// reduced frame at once, then the still (requestFirst).
+function askFirst() {
+  inFlight = null;
+  if (probe.painted.seq === 0) request(false);
+  else requestFirst();
+}
+
+// The boot's first image is the request in flight (a still asked meanwhile waits: the image is
+// the sooner picture). Once it decoded, it is drawn into the 3D canvas as a frame of seq 0 and
+// removed, and the still one is asked; when it failed (a label map, no scan), the page asks.
+function adoptFirstImage(first) {
+  const image = first.image;
+  if (!firstImageShowsState()) return image.remove();
+  inFlight = { seq: 0, moving: true, sentAt: 0, inputAt: 0, state: structuredClone(state), firstImage: true };
+  image.decode().then(() => {
+    if (!inFlight || !inFlight.firstImage || probe.painted.seq >= 0) return;
+    const timing = performance.getEntriesByName(image.currentSrc)[0];
+    const render = timing && (timing.serverTiming || []).find((t) => t.name === 'render');
+    const header = { seq: 0, moving: true, format: 'jpeg', width: image.naturalWidth, height: image.naturalHeight,
+      canvas_width: first.size[0], canvas_height: first.size[1], scan_id: info.scan && info.scan.id,
+      stats: { render_ms: render ? render.duration : null } };
+    paint(image, header);
+    shown(header, inFlight, first.paintedAt ?? performance.now(), null);
+    probe.firstImage = image.currentSrc;  // for the tests
+  }, () => {}).finally(() => {
+    image.remove();
+    if (!inFlight || !inFlight.firstImage) return;
+    inFlight = null;
+    wanted = null;
+    if (socket.readyState === WebSocket.OPEN) askFirst();  // else the socket's open event asks
+  });
 }
 
 function onText(m) {
@@ -153,8 +172,6 @@ function onText(m) {
     const how = m.rule === 'first hit' ? `T ${m.isovalue.toFixed(1)}` : m.rule;
     message(`crosshair on the picture at ${m.point.map((x) => x.toFixed(1)).join(', ')} mm (${how})`);
     sliceChanged('cross', false);
-  } else if (m.type === 'first') {  // the server pushed no first frame: ask for one
-    if (inFlight && inFlight.pushed) { inFlight = null; requestFirst(); }
   } else if (m.type === 'opening') {
     message(`loading ${m.path}…`);
   }
@@ -175,7 +192,6 @@ async function onFrame(buffer, arrivedAt) {
     return;
   }
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
-  if (header.seq === 0 && !request) return;  // a pushed frame this page did not wait for
   const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
   const bitmap = await createImageBitmap(blob);
@@ -201,7 +217,7 @@ function shown(header, request, now, blob) {
   while (paints.length && now - paints[0] > 1000) paints.shift();
   probe.painted = { seq: header.seq, moving: header.moving, at: now, width: header.width, height: header.height };
   probe.frames.push({ seq: header.seq, moving: header.moving, latency: request ? now - request.inputAt : null,
-    at: now, width: header.width, height: header.height, render_ms: header.stats.render_ms, pushed: header.seq === 0 });
+    at: now, width: header.width, height: header.height, render_ms: header.stats.render_ms, firstImage: header.seq === 0 });
   if (probe.frames.length > 5000) probe.frames.shift();
   probe.first ??= { seq: header.seq, width: header.width, height: header.height, blob };  // for the tests
   if (!header.moving) lastStill = { blob, seq: header.seq };
@@ -237,7 +253,7 @@ function landed() {
 function request(moving, inputAt = performance.now()) {
   if (!socket || socket.readyState !== WebSocket.OPEN) return;
   if (!canvas.clientWidth) return;  // the 3D pane is hidden (a 1-up slice layout)
-  if (inFlight && (moving || !inFlight.moving || inFlight.pushed)) {
+  if (inFlight && (moving || !inFlight.moving || inFlight.firstImage)) {
     wanted = { moving: moving && (!wanted || wanted.moving), inputAt: wanted ? wanted.inputAt : inputAt };
     return;
   }
@@ -671,7 +687,7 @@ function bindControls() {
   $('go-reset').addEventListener('click', () => { state.go = null; syncEditor({ keepZoom: true }); request(false); });
   $('go-off').addEventListener('click', () => { state.go = []; syncEditor({ keepZoom: true }); request(false); });
   // Its first notice comes with the page's first layout, when the still of that size may be on
-  // its way already (the pushed frame's follow-up): a still is asked only for a new size.
+  // its way already (the first image's follow-up): a still is asked only for a new size.
   new ResizeObserver(() => {
     const { width, height } = canvasSize();
     if (!stillSize || stillSize.width !== width || stillSize.height !== height) request(false);

@@ -45,7 +45,7 @@ std::shared_ptr<const LabelScene> attach_labels(const LoadedScan& scan, const Vi
 
 }  // namespace
 
-std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
+std::optional<RenderedView> render_view(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms) {
   RenderParams p = render_params_for(view, scan.volume);
   const int divisor = view.moving ? scale.divisor() : 1;
@@ -60,7 +60,7 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
 
   const auto encode_start = std::chrono::steady_clock::now();
   const Image8 rgb = to_rgb8(r.image);
-  const std::vector<std::uint8_t> bytes = view.moving ? encode_jpeg(rgb, 90) : encode_png_fast(rgb);
+  std::vector<std::uint8_t> bytes = view.moving ? encode_jpeg(rgb, 90) : encode_png_fast(rgb);
   FrameInfo info;
   info.seq = view.seq;
   info.moving = view.moving;
@@ -77,7 +77,14 @@ std::optional<std::string> render_frame(const LoadedScan& scan, const ViewReques
   nlohmann::json header = frame_header(info);
   header["projection"] = projection(p.camera, scan.volume, view.width, view.height);
   header["labels"] = p.labels != nullptr;
-  return pack_frame(header, bytes);
+  return RenderedView{std::move(header), std::move(bytes)};
+}
+
+std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
+                                        const std::atomic<bool>& cancel, double queue_ms) {
+  std::optional<RenderedView> r = render_view(scan, view, scale, cancel, queue_ms);
+  if (!r) return std::nullopt;
+  return pack_frame(r->header, r->bytes);
 }
 
 nlohmann::json pick_reply(const LoadedScan& scan, const ViewRequest& view, const PickRequest& pick) {

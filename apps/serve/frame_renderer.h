@@ -4,6 +4,7 @@
 #include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dasray/progressive.h"
 #include "protocol.h"
@@ -21,8 +22,19 @@ inline constexpr double kMovingBudgetMs = 24;
 inline constexpr int kMaxMovingDivisor = 4;
 inline ResolutionGovernor make_moving_governor() { return ResolutionGovernor(kMovingBudgetMs, kMaxMovingDivisor); }
 
-// Renders `view` on `scan`; returns the binary frame message, or nothing when `cancel` stopped
-// the render. Throws Error for parameters the renderer refuses.
+// One rendered view: the frame header (protocol.h's frame_header, with the projection) and the
+// encoded picture (JPEG moving, PNG still).
+struct RenderedView {
+  nlohmann::json header;
+  std::vector<std::uint8_t> bytes;
+};
+
+// Renders `view` on `scan`; nothing when `cancel` stopped the render. Throws Error for
+// parameters the renderer refuses.
+std::optional<RenderedView> render_view(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
+                                        const std::atomic<bool>& cancel, double queue_ms);
+
+// The same as the binary frame message the WebSocket sends (header, then picture).
 std::optional<std::string> render_frame(const LoadedScan& scan, const ViewRequest& view, ResolutionGovernor& scale,
                                         const std::atomic<bool>& cancel, double queue_ms);
 

@@ -13,6 +13,7 @@
 
 #include "access_policy.h"
 #include "dasray/error.h"
+#include "first_frame.h"
 #include "frame_renderer.h"
 #include "http_routes.h"
 #include "protocol.h"
@@ -37,9 +38,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
   ~WsSession() { forget_all(); }
 
-  // `first`: the canvas (device pixels) the page's boot script asked the first frame for
-  // ("WxH", the upgrade's ?first=), or empty.
-  void run(http::request<http::string_body> request, std::string first) {
+  void run(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kMaxMessageBytes);
     // A frame goes out as one WebSocket frame (not Beast's default 4 KB fragments) on a socket
@@ -48,10 +47,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.auto_fragment(false);
     beast::error_code ec;
     beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
-    ws_.async_accept(request, [self = shared_from_this(), first = std::move(first)](beast::error_code ec) {
-      if (ec) return;
-      if (!first.empty()) self->push_first(first);
-      self->read();
+    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
+      if (!ec) self->read();
     });
   }
 
@@ -61,24 +58,6 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     bool binary;
     std::string kind;  // binary: "frame" or the slice's plane; a newer one of the same kind replaces it
   };
-
-  // The first picture without waiting for the page to ask: a reduced (moving) frame of the
-  // default view, the one a page with no view in its URL asks for first, as seq 0 (the page
-  // numbers its own requests from 1), rendered while the page is still loading its modules.
-  // Only to a socket that passed the Host, Origin and token checks (this runs after the
-  // accept). A scan with a label map opens in another mode (the page decides), so it, a
-  // malformed size or no scan get {"type":"first","pushed":false} and the page asks itself.
-  void push_first(const std::string& size) {
-    int width = 0, height = 0;
-    char end = 0;
-    const auto scan = ctx_.store().current();
-    if (!scan || scan->labels || std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &end) != 2) {
-      send(R"({"type":"first","pushed":false})", false);
-      return;
-    }
-    const nlohmann::json asked{{"type", "view"}, {"seq", 0}, {"moving", true}, {"width", width}, {"height", height}};
-    queue_render(parse_client_message(asked.dump(), ctx_.options().view_defaults).view);
-  }
 
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
@@ -282,20 +261,59 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (websocket::is_upgrade(request) && target.path == "/ws") {
       if (!token_ok(target, ctx_.options().token)) return reply_error(403, "missing or wrong access token");
       stream_.expires_never();
-      const auto first = target.query.find("first");
-      std::make_shared<WsSession>(stream_.release_socket(), ctx_)
-          ->run(std::move(request), first == target.query.end() ? std::string() : first->second);
+      std::make_shared<WsSession>(stream_.release_socket(), ctx_)->run(std::move(request));
       return;
     }
-    const Reply reply = route(std::string(request.method_string()), target, ctx_);
+    if (target.path == "/api/first.jpg" && request.method() == http::verb::get && token_ok(target, ctx_.options().token))
+      return serve_first_frame(target, request);
+    reply(route(std::string(request.method_string()), target, ctx_), request);
+  }
+
+  void reply(const Reply& reply, const http::request<http::string_body>& request, const std::string& server_timing = {}) {
     auto response = std::make_shared<http::response<http::string_body>>(http::status(reply.status), request.version());
     response->set(http::field::server, "dasray");
     response->set(http::field::content_type, reply.content_type);
     response->set(http::field::cache_control, "no-store");
+    if (!server_timing.empty()) {
+      // The page reads how long the render took (PerformanceResourceTiming.serverTiming); no
+      // other site may even load the picture (not as an <img> of its own page either).
+      response->set("Server-Timing", server_timing);
+      response->set("Cross-Origin-Resource-Policy", "same-origin");
+    }
     response->keep_alive(request.keep_alive());
     if (request.method() != http::verb::head) response->body() = reply.body;
     response->prepare_payload();
     write(response);
+  }
+
+  // first_frame.h: rendered on the render worker (this thread serves every socket), answered
+  // here. Reached only past the Host, Origin and token checks.
+  void serve_first_frame(const Target& target, const http::request<http::string_body>& request) {
+    const auto size = target.query.find("size");
+    const std::optional<ViewRequest> view =
+        size == target.query.end() ? std::nullopt : first_frame_view(size->second, ctx_.options().view_defaults);
+    if (!view) return reply({400, "application/json", R"({"error":"/api/first.jpg needs ?size=WxH"})"}, request);
+    if (!has_first_frame(ctx_.store().current().get()))
+      return reply({404, "application/json", R"({"error":"no first frame: no scan, or it opens with its labels"})"},
+                   request);
+    auto asked = std::make_shared<http::request<http::string_body>>(request);
+    ctx_.queue().submit(ctx_.next_client(), [self = shared_from_this(), view = *view, asked](const std::atomic<bool>& cancel) {
+      const auto scan = self->ctx_.store().current();
+      Reply answer{404, "application/json", R"({"error":"the scan changed"})"};
+      std::string timing;
+      try {
+        ResolutionGovernor scale = make_moving_governor();
+        if (std::optional<RenderedView> r = scan ? render_view(*scan, view, scale, cancel, 0) : std::nullopt) {
+          answer = {200, "image/jpeg", std::string(r->bytes.begin(), r->bytes.end())};
+          timing = "render;dur=" + std::to_string(r->header["stats"]["render_ms"].get<double>());
+        }
+      } catch (const Error& e) {
+        answer = {400, "application/json", nlohmann::json{{"error", e.what()}}.dump()};
+      }
+      net::post(self->stream_.get_executor(), [self, answer = std::move(answer), timing = std::move(timing), asked] {
+        self->reply(answer, *asked, timing);
+      });
+    });
   }
 
   // The Host and Origin checks (access_policy.h), before anything is read or upgraded; a

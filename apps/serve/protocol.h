@@ -31,9 +31,8 @@
 //
 // server -> page: binary frames = uint32 little-endian header length, the header JSON
 // (frame_header), then the JPEG or PNG bytes; text messages for errors and scan changes.
-// A socket opened as /ws?first=WxH (the page's boot script, index.html) is sent, unasked, the
-// moving frame of the all-defaults view at canvas WxH as seq 0 (the page numbers its own
-// requests from 1), or {"type":"first","pushed":false} (no scan, a label map, a bad size).
+// The first picture is not sent on the socket: the page's boot script loads it as an image
+// (GET /api/first.jpg, first_frame.h).
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -156,6 +156,8 @@ try {
   check((await fetch(bare)).status === 403, 'the page without the token is 403');
   check((await fetch(`${bare}api/info?token=${'0'.repeat(32)}`)).status === 403, 'a wrong token is 403');
   check((await fetch(`${bare}api/info?token=${token}`)).status === 200, 'the right token is 200');
+  check((await fetch(`${bare}api/first.jpg?size=64x48`)).status === 403, 'the first image without the token is 403');
+  check((await fetch(`${bare}api/first.jpg?size=64x48&token=${token}`)).status === 200, 'the first image with the token is 200');
   const refused = client(bare);
   const upgrade = await refused.open().then(() => 'open', (e) => e.message);
   check(upgrade !== 'open', `the WebSocket upgrade without the token is refused (${upgrade})`);
@@ -214,22 +216,21 @@ try {
     check((await frame(c)).seq === 7, `a WebSocket with ${what} gets frames`);
     c.ws.close();
   }
-  // The first frame pushed unasked (the page's boot script names its canvas, ?first=WxH):
-  // only on an accepted socket, nothing to a foreign Origin.
-  const pushed = client(`${own}/?first=64x48`, { origin: own });
-  await pushed.open();
-  const h0 = (await pushed.next()).header;
-  check(h0 && h0.seq === 0 && h0.moving && h0.canvas_width === 64 && h0.canvas_height === 48,
-    `a socket opened with ?first=64x48 is pushed a first frame unasked (seq ${h0?.seq}, canvas ${h0?.canvas_width}x${h0?.canvas_height})`);
-  pushed.ws.close();
-  const foreignFirst = await client(`${own}/?first=64x48`, { origin: 'http://evil.example' }).open()
-    .then(() => 'open', (e) => e.message);
-  check(foreignFirst.includes('403'), `a foreign Origin asking for the pushed frame is refused (${foreignFirst})`);
-  const badSize = client(`${own}/?first=64`, { origin: own });
-  await badSize.open();
-  const t0 = (await badSize.next()).text;
-  check(t0 && t0.type === 'first' && t0.pushed === false, `a malformed ?first= gets no frame, the page is told (${JSON.stringify(t0)})`);
-  badSize.ws.close();
+  // The first picture as an image (/api/first.jpg, the page's boot script): behind the same
+  // Host and Origin checks, a JPEG of the asked canvas's reduced frame, kept from other sites.
+  const first = await fetch(`${own}/api/first.jpg?size=64x48`);
+  const jpeg = new Uint8Array(await first.arrayBuffer());
+  // A baseline JPEG's size is in its SOF0 segment (FF C0, length, precision, height, width).
+  const sof = jpeg.findIndex((b, i) => b === 0xff && jpeg[i + 1] === 0xc0);
+  const [jh, jw] = sof > 0 ? [(jpeg[sof + 5] << 8) | jpeg[sof + 6], (jpeg[sof + 7] << 8) | jpeg[sof + 8]] : [0, 0];
+  check(first.status === 200 && first.headers.get('content-type') === 'image/jpeg' && jw === 32 && jh === 24 &&
+    first.headers.get('cross-origin-resource-policy') === 'same-origin' && /render;dur=/.test(first.headers.get('server-timing')),
+    `/api/first.jpg?size=64x48 is the 32x24 reduced frame, same-origin only (${first.status}, ${jw}x${jh}, ${first.headers.get('server-timing')})`);
+  check(await rawGet(`${own}/api/first.jpg?size=64x48`, { Origin: 'http://evil.example' }) === 403,
+    'a foreign Origin asking for the first image -> 403');
+  check(await rawGet(`${own}/api/first.jpg?size=64x48`, { Host: `evil.example:${u.port}` }) === 403,
+    'a rebinding Host asking for the first image -> 403');
+  check(await rawGet(`${own}/api/first.jpg?size=64`, {}) === 400, 'a malformed size for the first image -> 400');
   check(await stopServer(s) === 0, 'the Host/Origin server exits cleanly');
 } catch (e) {
   console.log(`FAIL ${e.stack}`);

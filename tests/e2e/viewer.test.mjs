@@ -49,17 +49,19 @@ try {
   check(lit > 0.05, `the first still frame shows the volume (${(lit * 100).toFixed(0)}% of the canvas lit)`);
   await shot('1-loaded');
 
-  // The first frame was pushed by the server when the socket opened (seq 0, before the page
-  // asked for anything), and it is the picture the page's own first request gets: a page whose
-  // URL names the default view (az=0: no push) sends its state's moving view message for the
+  // The first frame was the boot script's image (/api/first.jpg, seq 0, before the page asked
+  // for anything), and it is the picture the page's own first request gets: a page whose URL
+  // names the default view (az=0: no first image) sends its state's moving view message for the
   // same canvas on a socket of its own, and receives the same JPEG. (Not that page's first
   // painted frame: on a slow server its own reduced frame is cancelled by the still.)
   const sha = async (bytes) => [...new Uint8Array(await crypto.subtle.digest('SHA-256', bytes))].map((b) => b.toString(16)).join('');
   const pushed = await page.evaluate(async () => {
-    const f = window.dasray.first, bytes = await f.blob.arrayBuffer();
-    return { seq: f.seq, size: `${f.width}x${f.height}`, bytes: [...new Uint8Array(bytes)] };
+    const f = window.dasray.first, url = window.dasray.firstImage;
+    const bytes = url ? new Uint8Array(await (await fetch(url)).arrayBuffer()) : new Uint8Array();
+    return { seq: f.seq, size: `${f.width}x${f.height}`, bytes: [...bytes], left: Boolean(document.getElementById('first-frame')) };
   });
-  writeFileSync(path.join(opt.out, 'viewer-0-pushed-first-frame.jpg'), Buffer.from(pushed.bytes));  // look at it
+  check(!pushed.left, 'the first image is gone from the page once drawn into the 3D canvas');
+  writeFileSync(path.join(opt.out, 'viewer-0-first-image.jpg'), Buffer.from(pushed.bytes));  // look at it
   const canvas = await page.evaluate(() => [window.dasray.header.canvas_width, window.dasray.header.canvas_height]);
   const asking = await browser.newPage({ viewport: { width: 640, height: 480 } });
   await asking.goto(`${server.url}#layout=3d&az=0`);
@@ -79,7 +81,7 @@ try {
   await asking.close();
   const [pushedSha, askedSha] = [await sha(new Uint8Array(pushed.bytes)), await sha(new Uint8Array(asked.bytes))];
   check(pushed.seq === 0 && asked.seq === 1 && pushed.size === asked.size && pushedSha === askedSha,
-    `the pushed first frame (seq ${pushed.seq}, ${pushed.size}) is the page's own first request's frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushedSha === askedSha})`);
+    `the first image (seq ${pushed.seq}, ${pushed.size}) is the page's own first request's frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushedSha === askedSha})`);
 
   // Left-drag orbits.
   await page.mouse.move(320, 240);
