@@ -9,7 +9,10 @@
 // Two runs: single steps (one wheel notch, wait for its slice to be painted, repeat) give the
 // input-to-paint latency of one slice step; continuous scrolling (a notch every 16 ms) gives
 // the slices painted per second and their latency while input keeps coming. Also reports the
-// server's reslice+window ("render_ms") and PNG encode times. Default scan: the shared 512x512
+// server's reslice+window ("render_ms") and PNG encode times. "input_to_paint" ends when the
+// slice is drawn into the pane's canvas, "input_to_next_frame" after the next frame's paint
+// (the rendering steps that show it); "from_cache": steps painted from the pane's cache of its
+// neighbours (slice_cache.js) in the input's handler, without a round trip. Default scan: the shared 512x512
 // MR series (../shared/data/dicom_mr_brain_tcia_vsseg). Needs `npm ci` in tests/e2e.
 import { existsSync } from 'node:fs';
 import path from 'node:path';
@@ -76,14 +79,17 @@ const f1 = (x) => Number(x.toFixed(1));
 const stats = (v) => { v = v.filter((x) => x != null); return v.length ? { p50: f1(pct(v, 0.5)), p95: f1(pct(v, 0.95)) } : null; };
 const report = {
   scan: path.basename(scan), input, slice: `${axial.width}x${axial.height}`, slab_mm: slab, viewport: `${vw}x${vh}`,
-  single_step: { steps: single.length, input_to_paint_ms: stats(single.map((f) => f.latency)),
+  single_step: { steps: single.length, from_cache: single.filter((f) => f.cached).length,
+    input_to_paint_ms: stats(single.map((f) => f.latency)),
+    input_to_next_frame_ms: stats(single.map((f) => f.next_paint_latency)),
     send_to_paint_ms: stats(single.map((f) => f.round_trip)),
     input_to_handler_ms: stats(single.map((f) => f.handler_delay)), send_to_arrival_ms: stats(single.map((f) => f.arrive_ms)),
     arrival_to_paint_ms: stats(single.map((f) => f.after_arrive_ms)), server_queue_ms: stats(single.map((f) => f.queue_ms)),
     page_decode_ms: stats(single.map((f) => f.decode_ms)), page_draw_ms: stats(single.map((f) => f.draw_ms)),
     server_reslice_ms: stats(single.map((f) => f.render_ms)), server_png_ms: stats(single.map((f) => f.encode_ms)) },
   continuous: { wheel_events: k, slices_painted: cont.length, slices_per_s: f1(cont.length / span),
-    input_to_paint_ms: stats(cont.map((f) => f.latency)) },
+    from_cache: cont.filter((f) => f.cached).length, input_to_paint_ms: stats(cont.map((f) => f.latency)),
+    input_to_next_frame_ms: stats(cont.map((f) => f.next_paint_latency)) },
 };
 console.log(JSON.stringify(report, null, 2));
 await endSession(session);

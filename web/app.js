@@ -52,6 +52,7 @@ const sliceApp = {
   nextSeq: () => ++seq,
   send: (m) => { if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify(m)); },
   changed: (what, moving, plane) => sliceChanged(what, moving, plane),
+  sliceShown: (pane) => sliceShown(pane),
 };
 const panes = {};
 for (const plane of Object.keys(PLANES))
@@ -181,16 +182,7 @@ async function onFrame(buffer, arrivedAt) {
   const view = new DataView(buffer);
   const n = view.getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
-  if (header.type === 'slice') {
-    const pane = panes[header.plane];
-    await pane.onSlice(header, new Uint8Array(buffer, 4 + n), arrivedAt);
-    // The ROI reads the slice it is drawn on: ask again when that slice moved (or on load).
-    if (state.roi && state.roi.plane === header.plane && (!pane.roi || pane.roi.position_mm !== header.position_mm) &&
-        !roiAsked) sendRoi();
-    if (!state.sw) syncSliceControls();  // the SW/SL fields show the server's default window
-    drawOutlines();
-    return;
-  }
+  if (header.type === 'slice') return panes[header.plane].onSlice(header, new Uint8Array(buffer, 4 + n), arrivedAt);
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
   const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
@@ -283,6 +275,16 @@ function canvasSize() {
 // ---- slice panes ----------------------------------------------------------------------------
 function requestSlices(except) {
   for (const p of Object.values(panes)) if (p.plane !== except) p.request();
+}
+
+// What follows a slice put on its pane (from the server or the pane's cache).
+function sliceShown(pane) {
+  const header = pane.header;
+  // The ROI reads the slice it is drawn on: ask again when that slice moved (or on load).
+  if (state.roi && state.roi.plane === header.plane && (!pane.roi || pane.roi.position_mm !== header.position_mm) &&
+      !roiAsked) sendRoi();
+  if (!state.sw) syncSliceControls();  // the SW/SL fields show the server's default window
+  drawOutlines();
 }
 
 function redrawSlices() { for (const p of Object.values(panes)) p.draw(); }

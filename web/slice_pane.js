@@ -5,9 +5,31 @@
 //   click or shift-drag: move the crosshair (tool "cross"; shift-drag with any tool)
 //   wheel, up/down arrows: one slice;  right- or alt-drag: window/level (all slice panes)
 //   tool "distance": two clicks;  tool "roi": press at the centre, drag the radius
-import { PLANES, add, dot, edgeLetters, fitImage, imagePixelAt, scale, screenOf, pixelOf, steppedPosition, worldOf } from './slice_geometry.js';
+// The slices around the current one are fetched in the background once the pane has the
+// pointer or the focus (slice_cache.js): a step onto one of them paints in the input's handler.
+import { PLANES, dot, edgeLetters, fitImage, imagePixelAt, screenOf, pixelOf, steppedPosition, worldOf } from './slice_geometry.js';
 import { drawCrosshair, drawInfo, drawLetters, drawMeasurement, drawRoi, drawScaleBar } from './slice_overlay.js';
 import { sliceEncoding, sliceMessage } from './view_state.js';
+import { createSliceCache, planeIndex, planePosition } from './slice_cache.js';
+
+// Slices kept each side of the current one: 6 x 2 x 256 KB at 512x512 per pane, enough ahead
+// for a scroll of a notch per frame (a prefetch round trip is ~10 ms).
+const CACHE_RADIUS = 6;
+// Prefetches are numbered from here, apart from the page's requests (the page's sequence
+// numbers stay those of what it asked for; the server takes any seq up to 9e15).
+const PREFETCH_SEQ = 4e15;
+let prefetchSeq = PREFETCH_SEQ;
+
+// Calls back with the time after the next frame's paint: the rendering steps run after the
+// animation-frame callbacks, and a message posted from one is handled after them. (What the
+// latency is honestly measured to: a canvas drawn in a handler shows with the next frame.)
+function afterNextPaint(callback) {
+  requestAnimationFrame(() => {
+    const channel = new MessageChannel();
+    channel.port1.onmessage = () => callback(performance.now());
+    channel.port2.postMessage(null);
+  });
+}
 
 // The raw pixels of a slice (grey or RGB) as RGBA, written a pixel (32 bits) at a time: the
 // page's share of a scroll step. Into `reuse` when it has the slice's size (the pane's last
@@ -39,7 +61,8 @@ export function createSlicePane(plane, el, app) {
   const canvas = el.querySelector('canvas');
   const g = canvas.getContext('2d');
   const pane = { plane, header: null, image: null, source: null, painted: -1, frames: [], roi: null,
-    inFlight: null, wanted: false };
+    inFlight: null, wanted: false, cache: createSliceCache(CACHE_RADIUS), prefetching: null, interested: false };
+  let towards = 1;  // the last step's direction: its side is fetched first
   let drag = null;
   let rawCanvas = null;
   const encoding = sliceEncoding(location.hostname, location.hash);  // as the page was opened
@@ -47,8 +70,12 @@ export function createSlicePane(plane, el, app) {
   const position = () => dot(app.state.cross, PLANES[plane].axis);
   const fit = () => fitImage(pane.header, canvas.clientWidth, canvas.clientHeight);
 
+  // The cache's validity: every request field but seq and position, and the scan shown.
+  const requestKey = () => JSON.stringify([sliceMessage(app.state, 0, plane, 0, encoding), pane.header && pane.header.scan_id]);
+
   pane.request = () => {
     if (!app.state.cross) return;
+    if (showCached()) return;
     if (pane.inFlight) { pane.wanted = true; return; }
     pane.wanted = false;
     const seq = app.nextSeq();
@@ -58,7 +85,48 @@ export function createSlicePane(plane, el, app) {
     app.send(sliceMessage(app.state, seq, plane, position(), encoding));
   };
 
+  // Paints the current position's slice from the cache, when it is there (then nothing is asked).
+  const showCached = () => {
+    if (!pane.header) return false;
+    pane.cache.validFor(requestKey());
+    const k = planeIndex(pane.header, position());
+    const hit = k === null ? null : pane.cache.get(k);
+    if (!hit) return false;
+    const asked = { inputAt: pane.pendingInput ?? performance.now(), handledAt: pane.pendingHandled ?? performance.now() };
+    pane.pendingInput = pane.pendingHandled = null;
+    pane.wanted = false;
+    // A number of its own, newer than any reply in flight (those are older positions now).
+    show(hit.header, hit.bytes, app.nextSeq(), asked, null, true);
+    return true;
+  };
+
+  // One neighbour at a time, only while nothing of the pane's own is in flight: the server keeps
+  // one waiting request per pane (latest wins), and a prefetch must never replace a real one.
+  // A real request sent meanwhile may replace the prefetch: its reply ends the prefetch.
+  const prefetchSoon = () => setTimeout(prefetch, 0);
+  const prefetch = () => {
+    if (!pane.interested || !pane.header || pane.inFlight || pane.prefetching || !app.state.cross) return;
+    const key = requestKey();
+    pane.cache.validFor(key);
+    const centre = planeIndex(pane.header, position()) ?? Math.round((position() - pane.header.position_range[0]) / pane.header.step_mm);
+    const count = Math.round((pane.header.position_range[1] - pane.header.position_range[0]) / pane.header.step_mm) + 1;
+    const k = pane.cache.next(centre, count, towards);
+    if (k === null) return;
+    const seq = ++prefetchSeq;
+    pane.prefetching = { seq, k, key, scan: pane.header.scan_id };
+    app.send(sliceMessage(app.state, seq, plane, planePosition(pane.header, k), encoding));
+  };
+  pane.prefetchSoon = () => { pane.interested = true; prefetchSoon(); };
+  // For the tests: whether the slice `steps` planes away is in the cache (for the fields now).
+  pane.cachedAt = (steps) => {
+    if (!pane.header) return false;
+    pane.cache.validFor(requestKey());
+    const k = planeIndex(pane.header, steppedPosition(pane.header, position(), steps));
+    return k !== null && Boolean(pane.cache.get(k));
+  };
+
   pane.landed = (seq) => {
+    if (pane.prefetching && pane.prefetching.seq === seq) pane.prefetching = null;  // an error's answer
     if (!pane.inFlight || pane.inFlight.seq !== seq) return;
     pane.inFlight = null;
     if (pane.wanted) pane.request();
@@ -67,7 +135,24 @@ export function createSlicePane(plane, el, app) {
   // bytes: the PNG, or the raw pixels (header.channels per pixel).
   // arrivedAt: when the socket handed the message over (the benchmark splits the time there).
   pane.onSlice = async (header, bytes, arrivedAt = performance.now()) => {
+    const p = pane.prefetching;
+    if (header.seq >= PREFETCH_SEQ) {
+      if (!p || header.seq !== p.seq) return;
+      pane.prefetching = null;
+      if (header.scan_id === p.scan) pane.cache.put(p.key, p.k, header, bytes);
+      prefetchSoon();
+      return;
+    }
+    pane.prefetching = null;  // a real request's reply: sent after the prefetch, it may have replaced it
     const sent = pane.inFlight && pane.inFlight.seq === header.seq ? pane.inFlight : null;
+    await show(header, bytes, header.seq, sent, arrivedAt, false);
+    pane.landed(header.seq);
+    prefetchSoon();
+  };
+
+  // Puts a slice on the pane unless a newer one is there: `seq` orders them, `asked` is the
+  // request's timing (or null), `cached`: from the cache, in the input's handler.
+  const show = async (header, bytes, seq, asked, arrivedAt, cached) => {
     const t0 = performance.now();
     // Raw pixels go straight into a canvas of the slice's size (putImageData, ~1 ms at 512x512);
     // a PNG is decoded by the browser.
@@ -76,7 +161,7 @@ export function createSlicePane(plane, el, app) {
       // One canvas (and pixel buffer) per pane, reused while the slice size stays (a new one
       // per step costs more than the copy). Only a newer slice is put in, so the one shown is
       // never overwritten by an older one.
-      if (header.seq <= pane.painted) { pane.landed(header.seq); return; }
+      if (seq <= pane.painted) return;
       image = rawImage(header, bytes, pane.image);
       if (!rawCanvas || rawCanvas.width !== header.width || rawCanvas.height !== header.height)
         rawCanvas = new OffscreenCanvas(header.width, header.height);
@@ -86,22 +171,25 @@ export function createSlicePane(plane, el, app) {
       image = new Blob([bytes], { type: 'image/png' });
       source = await createImageBitmap(image);
     }
-    if (header.seq > pane.painted) {
-      if (pane.source && pane.source.close && pane.source !== source) pane.source.close();
-      Object.assign(pane, { header, image, source, painted: header.seq });
-      const t1 = performance.now();
-      pane.draw();
-      const now = performance.now();
-      pane.frames.push({ seq: header.seq, at: now, latency: sent ? now - sent.inputAt : null,
-        round_trip: sent ? now - sent.at : null, handler_delay: sent ? sent.handledAt - sent.inputAt : null,
-        arrive_ms: sent ? arrivedAt - sent.at : null, after_arrive_ms: now - arrivedAt, render_ms: header.render_ms, encode_ms: header.encode_ms,
-        queue_ms: header.queue_ms, decode_ms: t1 - t0, draw_ms: now - t1, position: header.position_mm,
-        index: header.index });
-      if (pane.frames.length > 2000) pane.frames.shift();
-    } else if (source.close) {
-      source.close();
+    if (seq <= pane.painted) {
+      if (source.close) source.close();
+      return;
     }
-    pane.landed(header.seq);
+    if (pane.source && pane.source.close && pane.source !== source) pane.source.close();
+    Object.assign(pane, { header, image, source, painted: seq });
+    const t1 = performance.now();
+    pane.draw();
+    const now = performance.now();
+    const frame = { seq, at: now, cached, latency: asked ? now - asked.inputAt : null,
+      round_trip: asked && !cached ? now - asked.at : null, handler_delay: asked ? asked.handledAt - asked.inputAt : null,
+      arrive_ms: asked && !cached ? arrivedAt - asked.at : null, after_arrive_ms: cached ? null : now - arrivedAt,
+      render_ms: cached ? null : header.render_ms, encode_ms: cached ? null : header.encode_ms,
+      queue_ms: cached ? null : header.queue_ms, decode_ms: t1 - t0, draw_ms: now - t1, position: header.position_mm,
+      index: header.index, next_paint_latency: null };
+    if (asked) afterNextPaint((t) => { frame.next_paint_latency = t - asked.inputAt; });
+    pane.frames.push(frame);
+    if (pane.frames.length > 2000) pane.frames.shift();
+    app.sliceShown(pane);
   };
 
   pane.draw = () => {
@@ -165,8 +253,13 @@ export function createSlicePane(plane, el, app) {
     if (!pane.header || !app.state.cross) return;
     pane.pendingInput ??= inputAt;
     pane.pendingHandled ??= performance.now();
-    const axis = PLANES[plane].axis, next = steppedPosition(pane.header, position(), steps);
-    app.state.cross = add(app.state.cross, scale(axis, next - position()));
+    // The crosshair's own coordinate set to the plane's position (not moved by the difference:
+    // the position is then exactly the plane's, as the cache's neighbours were asked at).
+    const cross = [...app.state.cross];
+    cross[PLANES[plane].index] = steppedPosition(pane.header, position(), steps);
+    app.state.cross = cross;
+    towards = Math.sign(steps) || towards;
+    pane.interested = true;
     app.changed('step', true, plane);
   };
 
@@ -231,6 +324,9 @@ export function createSlicePane(plane, el, app) {
     e.preventDefault();
     pane.step(steps, e.timeStamp || performance.now());
   });
+  // The pane the pointer is over (or that has the keys) gets its neighbours fetched.
+  canvas.addEventListener('pointerenter', pane.prefetchSoon);
+  canvas.addEventListener('focus', pane.prefetchSoon);
   new ResizeObserver(() => pane.draw()).observe(canvas);
   return pane;
 }

@@ -157,6 +157,36 @@ try {
   await page.keyboard.press('ArrowUp');
   await page.waitForFunction((i) => window.dasray.panes.axial.header.index === i, before, { timeout: 30000 }).catch(() => {});
 
+  // The axial pane (pointer over it, keys on it) has its neighbours fetched (slice_cache.js): a
+  // step onto one paints from the cache in the key's handler, and shows the server's slice for
+  // that position (what dasray slice writes). A new slice window empties the cache: the next
+  // step shows the new window's pixels, not a kept slice of the old window.
+  await page.waitForFunction(() => window.dasray.panes.axial.cachedAt(1) && window.dasray.panes.axial.cachedAt(-1),
+    null, { timeout: 30000 }).catch(() => {});
+  const stepped = async (input) => {
+    const n = await page.evaluate(() => window.dasray.panes.axial.frames.length);
+    await input();
+    await page.waitForFunction((k) => window.dasray.panes.axial.frames.length > k, n, { timeout: 30000 });
+    return page.evaluate(() => ({ f: window.dasray.panes.axial.frames.at(-1), h: window.dasray.panes.axial.header }));
+  };
+  const hit = await stepped(() => page.keyboard.press('ArrowUp'));
+  const hitDiff = await differingPixels(page, 'axial', cliSlice(hit.h, 'axial'));
+  check(hit.f.cached && hit.h.index === before + 1 && hitDiff === 0,
+    `a step onto a prefetched slice paints from the cache (${hit.f.cached}, index ${hit.h.index}), the server's pixels (${hitDiff} differ)`);
+  const oldWl = [hit.h.window, hit.h.level], newW = Math.round(hit.h.window / 2);
+  const setWl = async ([w, l]) => {
+    await page.fill('#slice-window', String(w));
+    await page.fill('#slice-level', String(l));
+    await page.dispatchEvent('#slice-window', 'change');
+    seq = await slicesAfter(page, seq, `(p, h) => h.window === ${w}`);
+  };
+  await setWl([newW, oldWl[1]]);
+  const after1 = await stepped(() => page.mouse.wheel(0, 100));
+  const newDiff = await differingPixels(page, 'axial', cliSlice(after1.h, 'axial'));
+  check(after1.h.window === newW && after1.h.index === before && newDiff === 0,
+    `after a new slice window (W ${newW}) a step shows that window's slice (W ${after1.h.window}, index ${after1.h.index}, ${newDiff} pixels differ from dasray slice)`);
+  await setWl(oldWl);
+
   // Slab MIP 10 mm: equals dasray slice --slab 10 --slab-mode mip.
   await page.fill('#slab', '10');
   await page.dispatchEvent('#slab', 'change');
