@@ -40,9 +40,9 @@ await page.waitForFunction(() => window.dasray.painted.seq > 0 && !window.dasray
 await page.waitForTimeout(500);
 const axial = await page.evaluate(() => window.dasray.panes.axial.header);
 console.error(`axial slices ${axial.width}x${axial.height}, ${axial.index_count} planes; scrolling`);
-const box = await page.locator('.pane[data-pane="axial"] canvas').boundingBox();
+const box = await page.locator('.pane[data-pane="axial"] canvas.slice').boundingBox();
 await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-if (input === 'key') await page.focus('.pane[data-pane="axial"] canvas');
+if (input === 'key') await page.focus('.pane[data-pane="axial"] canvas.slice');
 // One slice towards the higher index (dir < 0, as the wheel's up) or the lower.
 const step = (d) => (input === 'key' ? page.keyboard.press(d < 0 ? 'ArrowUp' : 'ArrowDown') : page.mouse.wheel(0, d * 100));
 const pct = (v, p) => { const s = [...v].sort((a, b) => a - b); return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] : NaN; };

@@ -60,6 +60,14 @@ function rawImage(header, bytes, reuse) {
 export function createSlicePane(plane, el, app) {
   const canvas = el.querySelector('canvas');
   const g = canvas.getContext('2d');
+  // The lines and text go on a canvas of their own over the slice: a crosshair moved by another
+  // pane (every scroll step there) redraws them, not the slice under them.
+  const overlay = document.createElement('canvas');
+  overlay.className = 'slice-overlay';
+  overlay.setAttribute('aria-hidden', 'true');
+  el.append(overlay);
+  const og = overlay.getContext('2d');
+  let drawnSlice = null;  // what the slice canvas shows: [painted seq, width, height]
   const pane = { plane, header: null, image: null, source: null, painted: -1, frames: [], roi: null,
     inFlight: null, wanted: false, cache: createSliceCache(CACHE_RADIUS), prefetching: null, interested: false };
   let towards = 1;  // the last step's direction: its side is fetched first
@@ -197,32 +205,49 @@ export function createSlicePane(plane, el, app) {
     // Before its first slice the pane's black background shows (style.css): no canvas to
     // allocate and fill while the page's first frame waits.
     if (!w || !h || !pane.header) return;
-    if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
-      canvas.width = Math.round(w * dpr);
-      canvas.height = Math.round(h * dpr);
+    const [cw, ch] = [Math.round(w * dpr), Math.round(h * dpr)];
+    for (const c of [canvas, overlay])
+      if (c.width !== cw || c.height !== ch) [c.width, c.height] = [cw, ch];
+    const shows = `${pane.painted} ${cw} ${ch}`;
+    if (drawnSlice !== shows) {
+      g.setTransform(dpr, 0, 0, dpr, 0, 0);
+      drawSliceInto(g, w, h);
+      drawnSlice = shows;
     }
-    g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    pane.drawInto(g, w, h, true);
+    og.setTransform(1, 0, 0, 1, 0, 0);
+    og.clearRect(0, 0, cw, ch);
+    og.setTransform(dpr, 0, 0, dpr, 0, 0);
+    drawOverlaysInto(og, w, h);
   };
 
-  // Draws the pane (w x h CSS pixels, the context already scaled) into `g`: the slice and, with
-  // `overlays`, the letters, text, scale bar, crosshair and measurements. Also used by "save
-  // layout" at 1x or 2x.
-  pane.drawInto = (g, w, h, overlays) => {
+  // The slice fitted into w x h CSS pixels of `g` (its context already scaled).
+  const drawSliceInto = (g, w, h) => {
     g.fillStyle = '#000';
     g.fillRect(0, 0, w, h);
     if (!pane.header) return;
-    const f = fitImage(pane.header, w, h), s = app.state;
+    const f = fitImage(pane.header, w, h);
     g.imageSmoothingEnabled = true;
     g.imageSmoothingQuality = 'high';
     g.drawImage(pane.source, f.x, f.y, pane.header.width * f.k, pane.header.height * f.k);
-    if (!overlays) return;
+  };
+
+  // The letters, text, scale bar, crosshair and measurements over it.
+  const drawOverlaysInto = (g, w, h) => {
+    if (!pane.header) return;
+    const f = fitImage(pane.header, w, h), s = app.state;
     if (s.cross) drawCrosshair(g, f, pane.header, plane, s.cross, w, h);
     if (s.meas && s.meas.plane === plane) drawMeasurement(g, f, pane.header, s.meas);
     if (s.roi && s.roi.plane === plane) drawRoi(g, f, pane.header, s.roi, pane.roi);
     drawLetters(g, pane.header, w, h);
     drawInfo(g, plane, pane.header, w, h);
     drawScaleBar(g, f, pane.header, w, h);
+  };
+
+  // The pane into `g` (w x h CSS pixels, the context already scaled), with `overlays` or not:
+  // "save layout" at 1x or 2x.
+  pane.drawInto = (g, w, h, overlays) => {
+    drawSliceInto(g, w, h);
+    if (overlays) drawOverlaysInto(g, w, h);
   };
 
   // The world point under a pointer event, on this pane's plane; `snap`: at a pixel centre.

@@ -144,7 +144,7 @@ try {
 
   // The wheel steps one slice.
   const before = hs.axial.index;
-  const axialBox = await page.locator('.pane[data-pane="axial"] canvas').boundingBox();
+  const axialBox = await page.locator('.pane[data-pane="axial"] canvas.slice').boundingBox();
   await page.mouse.move(axialBox.x + axialBox.width / 2, axialBox.y + axialBox.height / 2);
   await page.mouse.wheel(0, -100);
   await page.waitForFunction((i) => window.dasray.panes.axial.header.index === i + 1, before, { timeout: 30000 }).catch(() => {});
