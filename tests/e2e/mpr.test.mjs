@@ -331,11 +331,13 @@ try {
   const op = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await op.goto(`${server.url}#lbl=0`);
   await slicesAfter(op);
+  const scanBefore = await op.evaluate(() => window.dasray.panes.axial.header.scan_id);
   await op.click('details:has([data-flip]) > summary');
   await op.click('[data-flip="x"]');
   await op.waitForFunction(() => document.getElementById('orient-now').textContent === 'now RPS', null, { timeout: 60000 }).catch(() => {});
-  const flippedSeq = await op.evaluate(() => window.dasray.seq);
-  await slicesAfter(op, flippedSeq - 3).catch(() => {});
+  // The re-prepared scan has a new id: every pane shows it (not a count of requests: those may
+  // have left before the text changed, and sat a 60 s timeout out).
+  await slicesAfter(op, 0, `(p, h) => h.scan_id !== ${scanBefore}`).catch(() => {});
   await op.waitForTimeout(500);
   const flipped = await op.evaluate(() => ({ info: document.getElementById('orient-now').textContent,
     letters: window.dasray.panes.axial.letters() }));
