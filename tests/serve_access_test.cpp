@@ -79,3 +79,22 @@ TEST(Access, TokenComparisonFailsOnAOneCharacterChangeAnywhere) {
   EXPECT_TRUE(token_ok(parse_target("/api/info?token=" + token), token));
   EXPECT_TRUE(token_ok(parse_target("/"), ""));  // loopback: none required
 }
+
+// An <img> or <script> of another site's page sends no Origin: the Fetch Metadata refuses it
+// (another port of localhost is "same-site", another origin all the same); the server's own
+// page, a typed address and a link followed to the viewer pass, and so do clients sending none.
+TEST(Access, AnotherSitesSubresourceRequestIsRefused) {
+  for (const char* site : {"cross-site", "same-site", "Cross-Site"})
+    for (const char* mode : {"no-cors", "cors", "websocket"}) {
+      const AccessDecision d = check_access(loopback(), "127.0.0.1:8080", std::nullopt, {site, mode});
+      EXPECT_FALSE(d.allowed) << site << " " << mode;
+      EXPECT_NE(d.reason.find("Sec-Fetch-Site"), std::string::npos) << d.reason;
+    }
+  EXPECT_TRUE(check_access(loopback(), "127.0.0.1:8080", std::nullopt, {"cross-site", "navigate"}).allowed);
+  EXPECT_TRUE(check_access(loopback(), "127.0.0.1:8080", std::nullopt, {"same-origin", "no-cors"}).allowed);
+  EXPECT_TRUE(check_access(loopback(), "127.0.0.1:8080", std::nullopt, {"none", "navigate"}).allowed);
+  EXPECT_TRUE(check_access(loopback(), "127.0.0.1:8080", "http://127.0.0.1:8080", {"same-origin", "cors"}).allowed);
+  EXPECT_TRUE(check_access(loopback(), "127.0.0.1:8080", std::nullopt, {std::nullopt, "no-cors"}).allowed);
+  // The Host check still comes first.
+  EXPECT_FALSE(check_access(loopback(), "evil.example:8080", std::nullopt, {"same-origin", "no-cors"}).allowed);
+}

@@ -65,7 +65,7 @@ AccessDecision refuse(std::string reason) { return {false, std::move(reason)}; }
 }  // namespace
 
 AccessDecision check_access(const AccessPolicy& policy, std::string_view host_header,
-                            std::optional<std::string_view> origin) {
+                            std::optional<std::string_view> origin, FetchMetadata fetch) {
   if (host_header.empty()) return refuse("no Host header");
   const HostPort host = split_host(host_header);
   if (!host.valid) return refuse("malformed Host '" + std::string(host_header) + "'");
@@ -82,6 +82,12 @@ AccessDecision check_access(const AccessPolicy& policy, std::string_view host_he
   if (!named)
     return refuse("Host '" + std::string(host_header) +
                   "' is not this server's address (DNS rebinding?); name it with --allow-host if it is yours");
+  if (fetch.site) {
+    const std::string site = lower(*fetch.site);
+    const bool navigation = fetch.mode && lower(*fetch.mode) == "navigate";
+    if ((site == "cross-site" || site == "same-site") && !navigation)
+      return refuse("a " + site + " page's sub-resource request (Sec-Fetch-Site: " + std::string(*fetch.site) + ")");
+  }
   if (!origin) return {};
   const std::string own = "http://" + lower(host_header);
   if (lower(*origin) != own)

@@ -316,15 +316,17 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     });
   }
 
-  // The Host and Origin checks (access_policy.h), before anything is read or upgraded; a
+  // The Host, Origin and Fetch Metadata checks (access_policy.h), before anything is read or upgraded; a
   // refusal is logged in one line, since the page that was refused never shows it.
   bool allowed(const http::request<http::string_body>& request) {
-    const auto header = [&](http::field f) -> std::optional<std::string_view> {
-      const auto it = request.find(f);
+    // A header's value by its field or its name; nothing when absent.
+    const auto header = [&](const auto& key) -> std::optional<std::string_view> {
+      const auto it = request.find(key);
       if (it == request.end()) return std::nullopt;
       return std::string_view(it->value().data(), it->value().size());
     };
-    const AccessDecision d = check_access(*policy_, header(http::field::host).value_or(""), header(http::field::origin));
+    const AccessDecision d = check_access(*policy_, header(http::field::host).value_or(""), header(http::field::origin),
+                                          {header("Sec-Fetch-Site"), header("Sec-Fetch-Mode")});
     if (d.allowed) return true;
     beast::error_code ec;
     const auto peer = stream_.socket().remote_endpoint(ec);

@@ -231,6 +231,13 @@ try {
   check(await rawGet(`${own}/api/first.jpg?size=64x48`, { Host: `evil.example:${u.port}` }) === 403,
     'a rebinding Host asking for the first image -> 403');
   check(await rawGet(`${own}/api/first.jpg?size=64`, {}) === 400, 'a malformed size for the first image -> 400');
+  // An <img> of another site's page sends no Origin; its Fetch Metadata gives it away.
+  check(await rawGet(`${own}/api/first.jpg?size=64x48`, { 'Sec-Fetch-Site': 'cross-site', 'Sec-Fetch-Mode': 'no-cors' }) === 403,
+    'another site\'s <img> of the first image (Sec-Fetch-Site cross-site, no Origin) -> 403');
+  check(await rawGet(`${own}/api/first.jpg?size=64x48`, { 'Sec-Fetch-Site': 'same-origin', 'Sec-Fetch-Mode': 'no-cors' }) === 200,
+    'the page\'s own <img> of the first image (Sec-Fetch-Site same-origin) -> 200');
+  check(await rawGet(`${own}/`, { 'Sec-Fetch-Site': 'cross-site', 'Sec-Fetch-Mode': 'navigate' }) === 200,
+    'a link from another site to the viewer (a navigation) opens it');
   check(await stopServer(s) === 0, 'the Host/Origin server exits cleanly');
 } catch (e) {
   console.log(`FAIL ${e.stack}`);
