@@ -85,10 +85,13 @@ class CellWalk {
     const VI octant = hn::Or(hn::And(f[0], one), hn::Or(hn::ShiftLeft<1>(hn::And(f[1], one)), hn::ShiftLeft<2>(hn::And(f[2], one))));
     const VI bit = hn::And(hn::Shr(gather_byte(octants_, cell), octant), one);
     const auto empty = hn::Or(coarse, hn::Eq(bit, hn::Zero(di)));
+    // One exit a lane: its empty cube of cells where the cell is empty, else its octant.
+    const VF size = hn::IfThenElse(hn::RebindMask(df, coarse), hn::Set(df, kCell), hn::Set(df, kOctant));
+    const VI radius = hn::IfThenElse(coarse, r, one);
     VF exit[3];
     for (int a = 0; a < 3; ++a)
-      exit[a] = hn::IfThenElse(hn::RebindMask(df, coarse), axis_exit(o[a], d[a], inv[a], c[a], last_[a], r, kCell),
-                               axis_exit(o[a], d[a], inv[a], f[a], last_octant_[a], one, kOctant));
+      exit[a] = axis_exit(o[a], d[a], inv[a], hn::IfThenElse(coarse, c[a], f[a]),
+                          hn::IfThenElse(coarse, last_[a], last_octant_[a]), radius, size);
     const VF e = min_of(exit[0], min_of(exit[1], exit[2]));
     return {hn::RebindMask(df, empty), e};
   }
@@ -130,9 +133,12 @@ class CellWalk {
   HWY_INLINE VI gather_level(const VI c[3]) const { return gather_byte(occupied_, cell_index(c)); }
   // detail::axis_exit: the cube of cells c - r + 1 .. c + r - 1, cells of `cell_voxels` a side.
   HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last, VI r, float cell_voxels) {
+    return axis_exit(o, d, inv, c, last, r, hn::Set(DF(), cell_voxels));
+  }
+  HWY_INLINE static VF axis_exit(VF o, VF d, VF inv, VI c, VI last, VI r, VF size) {
     const DF df;
     const DI di;
-    const VF size = hn::Set(df, cell_voxels), inf = hn::Set(df, INFINITY);
+    const VF inf = hn::Set(df, INFINITY);
     const VI hi = hn::Add(c, r), lo = hn::Sub(hn::Add(c, hn::Set(di, 1)), r);  // the planes c + r, c - r + 1
     const VF up = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, hi), size), o), inv);
     const VF down = hn::Mul(hn::Sub(hn::Mul(hn::ConvertTo(df, lo), size), o), inv);
