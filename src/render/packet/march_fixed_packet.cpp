@@ -209,17 +209,21 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
   DeferredShading shading(grid, shader, entries, sc.shaded, out);
   const VF term = hn::Set(df, ctx.termination_depth_mm);
   const bool shaded = sc.shaded;
+  // Without skipping, settling only finishes and refills: at the step's start, as it measured
+  // faster there (1.03-1.06x a frame's CPU time at the end).
+  const bool walk_last = static_cast<bool>(ctx.skipper);
 
-  // One step of every busy lane of a packet, then the walk for the lanes whose interval that
-  // step ended; false once the packet has no ray left. The walk comes last so its results
+  // One step of every busy lane of a packet, then (with skipping) the walk for the lanes whose
+  // interval that step ended; false once the packet has no ray left. The walk comes last so its results
   // (gathers, a division in double) are first read in the packet's next step, after the other
   // packets' steps, instead of at once by this step's sample positions: a frame's CPU time
   // fell 8-10 % (native and 256^3 Cranium, fixed 0.5 + skipping) for the same lanes and passes.
   const auto step = [&](LaneState& s, Control& control) HWY_ATTR -> bool {
+    if (!walk_last) settle_lanes(control, walk, s, W, dt);
     const VI kk = hn::Load(di, s.k);
     const auto busy_i = hn::Lt(kk, hn::Load(di, s.cell_end));
     if (hn::AllFalse(di, busy_i)) {  // every lane idle (the packet is done), or still walking
-      settle_lanes(control, walk, s, W, dt);
+      if (walk_last) settle_lanes(control, walk, s, W, dt);
       return !hn::AllFalse(di, hn::Eq(hn::Load(di, s.idle), hn::Zero(di)));
     }
     const MF busy = hn::RebindMask(df, busy_i);
@@ -250,7 +254,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
       const VF v_max = hn::Load(df, s.tau);
       hn::Store(hn::IfThenElse(hn::And(busy, hn::Gt(value, v_max)), value, v_max), df, s.tau);
       hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
-      settle_lanes(control, walk, s, W, dt);
+      if (walk_last) settle_lanes(control, walk, s, W, dt);
       return true;
     }
 
@@ -289,7 +293,7 @@ void MarchT(const FixedScene& sc, const RayBatch& batch, BatchOut* out) {
     hn::Store(hn::IfThenElse(hn::RebindMask(di, busy), hn::Add(kk, hn::Set(di, 1)), kk), di, s.k);
     hn::Store(hn::Or(hn::Load(di, s.opaque), opaque_i), di, s.opaque);
     hn::Store(hn::IfThenElse(hn::RebindMask(di, opaque), hn::Set(di, -1), hn::Load(di, s.cell_end)), di, s.cell_end);
-    settle_lanes(control, walk, s, W, dt);
+    if (walk_last) settle_lanes(control, walk, s, W, dt);
     return true;
   };
   int busy = kPackets;
