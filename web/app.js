@@ -14,6 +14,7 @@ import { createGradientEditor } from './gradient_editor.js';
 import { HANDLE_PX, clipFacingCamera, clipPolygon, clipCentre, dragClip, dragFace, drawHandles, fullCrop, handleAt,
   rotateClip, roundedCrop } from './handles3d.js';
 import { project } from './plane_outlines.js';
+import { EARLY_SEQ, LAST_EARLY_SEQ, sameRequest, sliceRequest, startState } from './early_requests.js';
 
 performance.mark('dasray-app');  // bench/serve_first_picture.mjs: when the modules run
 
@@ -26,7 +27,8 @@ const withToken = (path) => (token ? `${path}${path.includes('?') ? '&' : '?'}to
 let state = null;          // parseHash(location.hash) once /api/info gave the defaults
 let info = null;           // /api/info
 let socket = null;
-let seq = 0;
+let seq = LAST_EARLY_SEQ;  // the page's own requests are numbered after the boot's (early_requests.js)
+const ignoredEarly = new Set();  // the seqs of the boot's requests not adopted: their answers are dropped
 let inFlight = null;       // {seq, moving, sentAt, inputAt}
 let wanted = null;         // {moving, inputAt}: a request to send when the one in flight lands
 let lastStill = null;      // {blob, seq} of the last lossless frame, for "save PNG"
@@ -88,13 +90,18 @@ function connect(first = null) {
   const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}${withToken('/ws')}`;
   socket = first ? first.socket : new WebSocket(url);
   socket.binaryType = 'arraybuffer';
+  // The boot's requests adopted below (adoptEarly) are in flight on its socket (or answered):
+  // its open asks only for what they do not cover.
+  let early = first ? { still: false, panes: new Set() } : null;
   const opened = async () => {
     // bench/serve_first_picture.mjs reads the marks (the boot script marks its socket's open)
     if (!performance.getEntriesByName('dasray-socket-open').length) performance.mark('dasray-socket-open');
     await infoLoaded;  // the socket opens while /api/info loads: the requests need its state
-    for (const p of Object.values(panes)) p.inFlight = null;
-    if (!inFlight || !inFlight.firstImage) askFirst();
-    requestSlices();
+    const adopted = early || { still: false, panes: new Set() };
+    early = null;
+    for (const p of Object.values(panes)) if (!adopted.panes.has(p.plane)) p.inFlight = null;
+    if (!adopted.still && (!inFlight || !inFlight.firstImage)) askFirst();
+    for (const p of Object.values(panes)) if (!adopted.panes.has(p.plane)) p.request();
   };
   socket.onopen = opened;
   socket.onclose = () => {
@@ -102,15 +109,43 @@ function connect(first = null) {
     message('disconnected; retrying…');
     setTimeout(connect, 1000);
   };
-  const receive = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data, performance.now()));
+  const receive = (e) => (typeof e.data === 'string' ? onText(JSON.parse(e.data)) : onFrame(e.data, performance.now(), e.bitmap));
   socket.onmessage = receive;
   if (!first) return;
-  // The boot script's socket, taken over once /api/info gave the state: what it kept is
-  // handled here, in order.
-  if (first.image) adoptFirstImage(first);
+  // The boot script's socket, taken over once /api/info gave the state: what it asked is
+  // adopted or ignored, what it kept is handled here, in order.
+  first.taken = true;
+  adoptEarly(first, early);
+  if (first.image) adoptFirstImage(first, early.still);
   for (const e of first.queue.splice(0)) receive(e);
   if (socket.readyState === WebSocket.OPEN) opened();
   else if (socket.readyState !== WebSocket.CONNECTING) socket.onclose();
+}
+
+// The boot's requests (early_requests.js) that are exactly what the page would ask now are its
+// requests in flight; the answers of the others are dropped (a window whose 3D pane is not the
+// size the boot assumed, a URL it read otherwise).
+function adoptEarly(first, early) {
+  const size = canvasSize();
+  const mine = { still: canvas.clientWidth ? viewMessage(state, EARLY_SEQ.still, false, size.width, size.height) : null };
+  for (const p of Object.values(panes)) mine[p.plane] = state.cross ? sliceRequest(state, EARLY_SEQ[p.plane], p.plane, p.encoding) : null;
+  probe.early = { adopted: [], ignored: [] };  // for the tests
+  for (const [kind, asked] of Object.entries(first.asked || {})) {
+    if (!sameRequest(asked, mine[kind])) {
+      ignoredEarly.add(asked.seq);
+      probe.early.ignored.push(kind);
+      continue;
+    }
+    probe.early.adopted.push(kind);
+    if (kind === 'still') {
+      inFlight = { seq: asked.seq, moving: false, sentAt: 0, inputAt: 0, state: structuredClone(state), early: true };
+      stillSize = size;
+      early.still = true;
+    } else {
+      panes[kind].adoptEarly(asked.seq);
+      early.panes.add(kind);
+    }
+  }
 }
 
 // Whether the first image (the server's defaults) is the picture of the state the URL gave.
@@ -128,25 +163,30 @@ function askFirst() {
 }
 
 // The boot's first image is the request in flight (a still asked meanwhile waits: the image is
-// the sooner picture). Once it decoded, it is drawn into the 3D canvas as a frame of seq 0 and
-// removed, and the still one is asked; when it failed (a label map, no scan), the page asks.
-function adoptFirstImage(first) {
+// the sooner picture), unless the boot's still was adopted (`stillAsked`). Once it decoded, it is
+// drawn into the 3D canvas as a frame of seq 0 (unless the still came first) and removed, and
+// the still is asked if it was not; when it failed (a label map, no scan), the page asks.
+function adoptFirstImage(first, stillAsked) {
   const image = first.image;
   if (!firstImageShowsState()) return image.remove();
-  inFlight = { seq: 0, moving: true, sentAt: 0, inputAt: 0, state: structuredClone(state), firstImage: true };
-  image.decode().then(() => {
-    if (!inFlight || !inFlight.firstImage || probe.painted.seq >= 0) return;
+  if (!stillAsked) inFlight = { seq: 0, moving: true, sentAt: 0, inputAt: 0, state: structuredClone(state), firstImage: true };
+  const adopt = () => {
+    if (probe.painted.seq >= 0 || (!stillAsked && (!inFlight || !inFlight.firstImage))) return;
     const timing = performance.getEntriesByName(image.currentSrc)[0];
     const render = timing && (timing.serverTiming || []).find((t) => t.name === 'render');
     const header = { seq: 0, moving: true, format: 'jpeg', width: image.naturalWidth, height: image.naturalHeight,
       canvas_width: first.size[0], canvas_height: first.size[1], scan_id: info.scan && info.scan.id,
       stats: { render_ms: render ? render.duration : null } };
     paint(image, header);
-    shown(header, inFlight, first.paintedAt ?? performance.now(), null);
+    shown(header, stillAsked ? null : inFlight, first.paintedAt ?? performance.now(), null);
     probe.firstImage = image.currentSrc;  // for the tests
-  }, () => {}).finally(() => {
+  };
+  // Loaded already (the usual case): drawn now, before an answer kept meanwhile (the still)
+  // is painted over it, so the frames list it first as the screen showed it.
+  if (image.complete && image.naturalWidth) adopt();
+  image.decode().then(adopt, () => {}).finally(() => {
     image.remove();
-    if (!inFlight || !inFlight.firstImage) return;
+    if (stillAsked || !inFlight || !inFlight.firstImage) return;
     inFlight = null;
     wanted = null;
     if (socket.readyState === WebSocket.OPEN) askFirst();  // else the socket's open event asks
@@ -154,6 +194,7 @@ function adoptFirstImage(first) {
 }
 
 function onText(m) {
+  if (m.type === 'error' && ignoredEarly.has(m.seq)) return;
   if (m.type === 'error') {
     probe.errors.push(m);
     message(m.message);
@@ -178,15 +219,17 @@ function onText(m) {
   }
 }
 
-async function onFrame(buffer, arrivedAt) {
+// `decoded`: the picture's bitmap when the boot script decoded it already (a promise).
+async function onFrame(buffer, arrivedAt, decoded = null) {
   const view = new DataView(buffer);
   const n = view.getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
+  if (ignoredEarly.has(header.seq)) return;
   if (header.type === 'slice') return panes[header.plane].onSlice(header, new Uint8Array(buffer, 4 + n), arrivedAt);
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
   const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
-  const bitmap = await createImageBitmap(blob);
+  const bitmap = await (decoded || Promise.reject()).catch(() => createImageBitmap(blob));
   // A still frame is never replaced by an older moving one that decoded later.
   if (header.seq >= probe.painted.seq) {
     paint(bitmap, header);
@@ -754,12 +797,10 @@ function download(blob, suffix) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-// The state the URL names. A label map draws its surfaces in the fixed mode: a URL without a mode
-// opens in it.
+// The state the URL names (early_requests.js: a label map opens in the fixed mode, the crosshair
+// at the centre voxel unless the URL names one).
 function stateFromHash() {
-  const s = parseHash(location.hash);
-  if (info && info.scan && info.scan.labels && !new URLSearchParams(location.hash.slice(1)).has('mode')) s.mode = 'fixed';
-  return s;
+  return info ? startState(info, location.hash) : parseHash(location.hash);
 }
 
 function savePng() {

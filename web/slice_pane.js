@@ -74,6 +74,7 @@ export function createSlicePane(plane, el, app) {
   let drag = null;
   let rawCanvas = null;
   const encoding = sliceEncoding(location.hostname, location.hash);  // as the page was opened
+  pane.encoding = encoding;
 
   const position = () => dot(app.state.cross, PLANES[plane].axis);
   const fit = () => fitImage(pane.header, canvas.clientWidth, canvas.clientHeight);
@@ -91,6 +92,19 @@ export function createSlicePane(plane, el, app) {
       handledAt: pane.pendingHandled ?? performance.now() };
     pane.pendingInput = pane.pendingHandled = null;
     app.send(sliceMessage(app.state, seq, plane, position(), encoding));
+  };
+
+  // The boot script's request for this pane (early_requests.js), adopted as the one in flight.
+  pane.adoptEarly = (seq) => {
+    pane.inFlight = { seq, at: 0, inputAt: 0, handledAt: 0, early: true };
+    pane.wanted = false;
+  };
+  // Whether a slice is the one the state asks for: the plane's position, encoding, slab and
+  // (when the state names one) window.
+  const showsState = (h) => {
+    const s = app.state;
+    return Math.abs(h.position_mm - position()) <= 1e-9 * Math.max(1, Math.abs(position())) && h.format === encoding &&
+      h.slab_mm === s.slab && h.slab_mode === s.slabMode && (!s.sw || (h.window === s.sw[0] && h.level === s.sw[1]));
   };
 
   // Paints the current position's slice from the cache, when it is there (then nothing is asked).
@@ -153,6 +167,12 @@ export function createSlicePane(plane, el, app) {
     }
     pane.prefetching = null;  // a real request's reply: sent after the prefetch, it may have replaced it
     const sent = pane.inFlight && pane.inFlight.seq === header.seq ? pane.inFlight : null;
+    if (sent && sent.early && !showsState(header)) {  // the boot's request, answered otherwise than asked
+      pane.earlyRejected = true;
+      pane.inFlight = null;
+      pane.request();
+      return;
+    }
     await show(header, bytes, header.seq, sent, arrivedAt, false);
     pane.landed(header.seq);
     prefetchSoon();

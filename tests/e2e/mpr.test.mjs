@@ -71,6 +71,17 @@ try {
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
   await page.goto(server.url);
   let seq = await slicesAfter(page);
+  // The panes' first slices come from the boot script's requests (early_requests.js, sent before
+  // app.js ran): adopted, still shown, and each what dasray slice (with the labels) writes.
+  const early = await page.evaluate(() => ({ ...window.dasray.early,
+    first: Object.fromEntries(Object.entries(window.dasray.panes).map(([p, pane]) => [p, [pane.frames[0].seq, pane.painted]])) }));
+  const earlyHeaders = await headers(page);
+  for (const [k, plane] of PLANES.entries()) {
+    const [first, painted] = early.first[plane];
+    const n = first === painted ? await differingPixels(page, plane, cliSlice(earlyHeaders[plane], plane, ['--labels', files.labels])) : -1;
+    check(early.adopted.includes(plane) && first === k + 2 && n === 0,
+      `${plane}: the boot's early slice (seq ${first}, adopted: ${early.adopted.join(' ')}) is the pane's first and equals dasray slice --labels (${n} pixels differ)`);
+  }
   const layout = await page.evaluate(() => window.dasray.state.layout);
   const visible = await page.evaluate(() => [...document.querySelectorAll('#layout .pane')]
     .filter((p) => p.offsetWidth > 0).map((p) => `${p.dataset.pane} ${p.offsetWidth}x${p.offsetHeight}`));
@@ -96,6 +107,30 @@ try {
   check(pngHeaders.sagittal.format === 'png' && hs.sagittal.format === 'raw' && pngDiff === 0,
     `sent as PNG (a remote page) the sagittal slice is the same (${pngDiff} pixels differ; local pages get ${hs.sagittal.format})`);
   await pngPage.close();
+
+  // An early answer that is not what the page asks for is not shown: the boot's axial request
+  // altered on its way out (3 mm off the crosshair) is answered, dropped, and asked again.
+  const altered = await context.newPage();
+  await altered.addInitScript(() => {
+    const send = WebSocket.prototype.send;
+    WebSocket.prototype.send = function (data) {
+      const m = typeof data === 'string' && data.startsWith('{"type":"slice"') ? JSON.parse(data) : null;
+      return send.call(this, m && m.seq === 2 ? JSON.stringify({ ...m, position: m.position + 3 }) : data);
+    };
+  });
+  await altered.goto(`${server.url}#lbl=0`);
+  await slicesAfter(altered);
+  // (the altered answer shown fails at once, not by a timeout)
+  await altered.waitForFunction(() => window.dasray.panes.axial.painted > 4 || window.dasray.panes.axial.frames.some((f) => f.seq === 2),
+    null, { timeout: 60000 });
+  const alt = await altered.evaluate(() => {
+    const pane = window.dasray.panes.axial;
+    return { shown: pane.frames.map((f) => f.seq), rejected: Boolean(pane.earlyRejected), h: pane.header, z: window.dasray.state.cross[2] };
+  });
+  const altDiff = await differingPixels(altered, 'axial', cliSlice(alt.h, 'axial'));
+  check(alt.rejected && !alt.shown.includes(2) && alt.h.position_mm === alt.z && altDiff === 0,
+    `an altered early axial answer is not shown (rejected ${alt.rejected}, shown seqs ${alt.shown.join(',')}); the pane shows the crosshair's plane ${alt.h.position_mm} mm (${altDiff} pixels differ from dasray slice)`);
+  await altered.close();
 
   // Orientation letters, and the markers on the sides they name.
   const letters = await page.evaluate(() => Object.fromEntries(
