@@ -227,6 +227,11 @@ async function onFrame(buffer, arrivedAt, decoded = null) {
   if (ignoredEarly.has(header.seq)) return;
   if (header.type === 'slice') return panes[header.plane].onSlice(header, new Uint8Array(buffer, 4 + n), arrivedAt);
   const request = inFlight && inFlight.seq === header.seq ? inFlight : null;
+  if (request && request.early && (header.canvas_width !== stillSize.width || header.canvas_height !== stillSize.height)) {
+    probe.early.stillRejected = true;  // the boot's still, answered for another size than asked: asked again
+    wanted = null;
+    return send(false, performance.now());
+  }
   const blob = new Blob([new Uint8Array(buffer, 4 + n)], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
   if (info && info.scan && header.scan_id !== info.scan.id) loadInfo();
   const bitmap = await (decoded || Promise.reject()).catch(() => createImageBitmap(blob));

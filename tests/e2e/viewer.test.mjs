@@ -83,6 +83,30 @@ try {
   check(pushed.seq === 0 && asked.seq === 1 && pushed.size === asked.size && pushedSha === askedSha,
     `the first image (seq ${pushed.seq}, ${pushed.size}) is the page's own first request's frame (seq ${asked.seq}, ${asked.size}, same bytes: ${pushedSha === askedSha})`);
 
+  // The still came from the boot script's request (early_requests.js, seq 1), adopted; a boot
+  // still altered on its way out (another size than the pane's) is answered, dropped, and asked
+  // again at the pane's size.
+  const earlyStill = await page.evaluate(() => ({ adopted: window.dasray.early.adopted,
+    still: window.dasray.frames.find((f) => !f.moving).seq }));
+  check(earlyStill.adopted.includes('still') && earlyStill.still === 1,
+    `the first still is the boot's early request (seq ${earlyStill.still}; adopted: ${earlyStill.adopted.join(' ')})`);
+  const altered = await browser.newPage({ viewport: { width: 640, height: 480 } });
+  await altered.addInitScript(() => {
+    const send = WebSocket.prototype.send;
+    WebSocket.prototype.send = function (data) {
+      const m = typeof data === 'string' && data.startsWith('{"type":"view"') ? JSON.parse(data) : null;
+      return send.call(this, m && m.seq === 1 ? JSON.stringify({ ...m, width: m.width - 2 }) : data);
+    };
+  });
+  await altered.goto(server.url);
+  await altered.waitForFunction(() => window.dasray.frames.some((f) => !f.moving && f.seq !== 1) || window.dasray.painted.seq === 1,
+    null, { timeout: 60000 });
+  const alt = await altered.evaluate(() => ({ rejected: Boolean(window.dasray.early.stillRejected), painted: window.dasray.painted.seq,
+    shown: window.dasray.frames.map((f) => f.seq), size: [window.dasray.header.canvas_width, document.getElementById('view').clientWidth] }));
+  await altered.close();
+  check(alt.rejected && !alt.shown.includes(1) && alt.size[0] === alt.size[1],
+    `an altered early still is not shown (rejected ${alt.rejected}, frames ${alt.shown.join(',')}); the still is the pane's width (${alt.size.join(' = ')})`);
+
   // Left-drag orbits.
   await page.mouse.move(320, 240);
   await page.mouse.down();
