@@ -80,7 +80,9 @@ TEST(Bspline, RendersAndSkippingStaysExact) {
     const RenderResult skipped = render(v, tf, p);
     p.empty_space_skipping = false;
     const RenderResult dense = render(v, tf, p);
-    if (mode != RenderMode::das) EXPECT_EQ(skipped.image.pixels, dense.image.pixels) << render_mode_name(mode);
+    if (mode != RenderMode::das) {  // braces: EXPECT_EQ expands to an if/else of its own
+      EXPECT_EQ(skipped.image.pixels, dense.image.pixels) << render_mode_name(mode);
+    }
     double lit = 0;
     for (std::size_t i = 3; i < dense.image.pixels.size(); i += 4) lit += dense.image.pixels[i] > 0.1f;
     EXPECT_GT(lit, 200) << render_mode_name(mode);
