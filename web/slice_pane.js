@@ -7,10 +7,11 @@
 //   tool "distance": two clicks;  tool "roi": press at the centre, drag the radius
 // The slices around the current one are fetched in the background once the pane has the
 // pointer or the focus (slice_cache.js): a step onto one of them paints in the input's handler.
-import { PLANES, dot, edgeLetters, fitImage, imagePixelAt, screenOf, pixelOf, steppedPosition, worldOf } from './slice_geometry.js';
+import { PLANES, edgeLetters, fitImage, imagePixelAt, screenOf, pixelOf, steppedPosition, worldOf } from './slice_geometry.js';
 import { drawCrosshair, drawInfo, drawLetters, drawMeasurement, drawRoi, drawScaleBar } from './slice_overlay.js';
 import { sliceEncoding, sliceMessage } from './view_state.js';
 import { createSliceCache, planeIndex, planePosition } from './slice_cache.js';
+import { slicePosition, sliceRequest } from './early_requests.js';
 
 // Slices kept each side of the current one: 6 x 2 x 256 KB at 512x512 per pane, enough ahead
 // for a scroll of a notch per frame (a prefetch round trip is ~10 ms).
@@ -76,7 +77,7 @@ export function createSlicePane(plane, el, app) {
   const encoding = sliceEncoding(location.hostname, location.hash);  // as the page was opened
   pane.encoding = encoding;
 
-  const position = () => dot(app.state.cross, PLANES[plane].axis);
+  const position = () => slicePosition(app.state, plane);
   const fit = () => fitImage(pane.header, canvas.clientWidth, canvas.clientHeight);
 
   // The cache's validity: every request field but seq and position, and the scan shown.
@@ -91,7 +92,7 @@ export function createSlicePane(plane, el, app) {
     pane.inFlight = { seq, at: performance.now(), inputAt: pane.pendingInput ?? performance.now(),
       handledAt: pane.pendingHandled ?? performance.now() };
     pane.pendingInput = pane.pendingHandled = null;
-    app.send(sliceMessage(app.state, seq, plane, position(), encoding));
+    app.send(sliceRequest(app.state, seq, plane, encoding));
   };
 
   // The boot script's request for this pane (early_requests.js), adopted as the one in flight.
